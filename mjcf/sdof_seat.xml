@@ -1,0 +1,57 @@
+<!--
+  SDOF vibration model of the MR seat suspension (dissertation Eq. 1.16):
+      M z'' + K (z - z0) + F_MR = 0
+  The effective occupied seat mass M rides the 70 N/mm suspension spring on a
+  vertical slide; the MR damper acts in parallel.  The run simulates relative
+  to the floor (floor frame, see seatmj.kernel), so the world here *is* the
+  floor.  seatmj sets the mass, spring and spring reference through MjSpec:
+  the values below are those of the 50th percentile male.
+-->
+<mujoco model="sdof_seat">
+  <compiler angle="radian" autolimits="true"/>
+
+  <!-- 0.1 ms: |T| error of the floor-frame method with implicitfast is first
+       order in dt, 0.26 % at 20 Hz (mujoco-notes.md, "Imposing the floor motion") -->
+  <option timestep="1e-4" integrator="implicitfast"/>
+
+  <default>
+    <default class="suspension">
+      <!-- 70 N/mm for the seat (seat-physics.md 1, 4); springref = M g / K keeps
+           the static equilibrium at z = 0 -->
+      <joint type="slide" axis="0 0 1" stiffness="70000" springref="0.011233"/>
+    </default>
+    <default class="visual">
+      <geom contype="0" conaffinity="0" group="1"/>
+    </default>
+    <default class="mr_damper">
+      <!-- ctrl is the damper force on the seat [N]; the callback writes it -->
+      <motor gear="1" ctrllimited="false"/>
+    </default>
+  </default>
+
+  <worldbody>
+    <light name="key_light" pos="0.5 -1 1.5" dir="-0.3 0.6 -1"/>
+    <geom name="floor" class="visual" type="box" size="0.3 0.3 0.01" pos="0 0 -0.01" rgba="0.5 0.5 0.5 1"/>
+    <site name="floor_imu" pos="0 0 0" size="0.01"/>
+    <body name="seat" pos="0 0 0.3">
+      <joint name="seat_z" class="suspension"/>
+      <!-- seat 11.5 kg + 71 % of 77.55 kg + 13.6 kg equipment = 80.16 kg -->
+      <geom name="seat_mass" class="visual" type="box" size="0.22 0.22 0.05" mass="80.16" rgba="0.2 0.3 0.5 1"/>
+      <site name="seat_imu" pos="0 0 0.05" size="0.01"/>
+    </body>
+    <geom name="spring_damper" class="visual" type="cylinder" fromto="0 0 0 0 0 0.25" size="0.02" rgba="0.8 0.4 0.1 1"/>
+  </worldbody>
+
+  <actuator>
+    <motor name="mr_damper" class="mr_damper" joint="seat_z"/>
+  </actuator>
+
+  <sensor>
+    <!-- accelerations relative to the floor; the runner adds a0 back -->
+    <framelinacc name="seat_acc" objtype="site" objname="seat_imu"/>
+    <framelinacc name="floor_acc" objtype="site" objname="floor_imu"/>
+    <jointpos name="seat_stroke" joint="seat_z"/>
+    <jointvel name="seat_vel" joint="seat_z"/>
+    <actuatorfrc name="damper_force" actuator="mr_damper"/>
+  </sensor>
+</mujoco>

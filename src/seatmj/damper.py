@@ -1,0 +1,157 @@
+"""MR damper physics: Bingham force with tanh smoothing, current fits, inverse, lag.
+
+Force (dissertation Eq. 4.3), for the whole seat (``n_dampers`` in parallel)::
+
+    F(I, v) = n * [Cp(I) v + Fy(I) tanh(v / v_eps)]            [N]
+
+with the per-damper cubic fits of the vibration damper (Eqs. 4.1, 4.2)::
+
+    Fy(I) = 65 I^3 - 218 I^2 + 269 I + 36                      [N]
+    Cp(I) = 0.37 I^3 - 1.28 I^2 + 1.59 I + 0.45                [N s/mm]
+
+``F`` is the force resisting the piston (relative) velocity ``v``: it has the
+sign of ``v`` and acts on the seat as ``-F``.  Both fits increase
+monotonically on 0 <= I <= 1.5 A (their derivatives have no real roots), so
+the inverse (desired force, velocity -> current) is unique.
+
+**Smoothing width ``v_eps``.**  The dissertation writes ``tanh(v/0.1)`` without
+a unit.  Read with the fits' velocity in mm/s (a 0.1 mm/s width, a near-sign
+function), the SDOF skyhook seat isolates only ~35 % at 4P; read in m/s
+(0.1 m/s, which also stands in for the damper's pre-yield compliance), it
+isolates ~79 % at 4P and ~90 % at 8P, matching the dissertation's SDOF
+prediction (77 / 91 %, Fig. 4.7) and its test-stand measurement (77 %).  We
+therefore use ``V_EPS_M_PER_S = 0.1`` m/s; ``tests/test_sdof_published.py``
+holds the model to those numbers.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+from scipy.optimize import brentq
+
+from .errors import ParameterError
+from .units import N_S_PER_MM
+
+V_EPS_M_PER_S = 0.1
+"""tanh smoothing width of the Bingham model [m/s]; see the module docstring."""
+
+FY_FIT_N = (65.0, -218.0, 269.0, 36.0)
+"""Per-damper yield force fit, coefficients of I^3, I^2, I, 1 [N] (Eq. 4.1)."""
+
+CP_FIT_N_S_PER_M = tuple(c * N_S_PER_MM for c in (0.37, -1.28, 1.59, 0.45))
+"""Per-damper post-yield damping fit, coefficients of I^3..1 [N s/m] (Eq. 4.2)."""
+
+
+def _cubic(c: tuple[float, float, float, float], x):
+    return ((c[0] * x + c[1]) * x + c[2]) * x + c[3]
+
+
+@dataclass(frozen=True)
+class MRDamper:
+    """Parameters of the seat's MR dampers (all dampers together act in parallel).
+
+    Attributes:
+        fy_coeffs: per-damper yield force cubic in current, (I^3, I^2, I, 1) [N].
+        cp_coeffs: per-damper viscous cubic in current, (I^3, I^2, I, 1) [N s/m].
+        n_dampers: dampers in parallel on the seat [-].
+        v_eps: tanh smoothing width [m/s].
+        current_max: top of the valid current range [A] (fits tested 0-1.5 A).
+        tau_s: first-order lag time constant on the desired force [s] (Eq. 3.3);
+            0 means no lag.
+    """
+
+    fy_coeffs: tuple[float, float, float, float] = FY_FIT_N
+    cp_coeffs: tuple[float, float, float, float] = CP_FIT_N_S_PER_M
+    n_dampers: int = 2
+    v_eps: float = V_EPS_M_PER_S
+    current_max: float = 1.5
+    tau_s: float = 0.0
+
+    def __post_init__(self) -> None:
+        if self.n_dampers < 1:
+            raise ParameterError(f"n_dampers must be >= 1, got {self.n_dampers}")
+        if not self.v_eps > 0:
+            raise ParameterError(f"v_eps must be positive [m/s], got {self.v_eps}")
+        if not self.current_max > 0:
+            raise ParameterError(f"current_max must be positive [A], got {self.current_max}")
+        if not self.tau_s >= 0:
+            raise ParameterError(f"lag tau must be >= 0 [s], got {self.tau_s}")
+        grid = np.linspace(0.0, self.current_max, 301)
+        for label, c in (("yield force", self.fy_coeffs), ("viscous", self.cp_coeffs)):
+            vals = _cubic(c, grid)
+            if np.any(vals < 0) or np.any(np.diff(vals) < 0):
+                raise ParameterError(
+                    f"damper {label} fit must be non-negative and non-decreasing "
+                    f"on 0-{self.current_max} A, got coefficients {c}"
+                )
+
+    def with_off_state(self, cp_off: float, fy_off: float) -> MRDamper:
+        """Replace the off-state (0 A) terms, keeping the field-dependent parts.
+
+        Args:
+            cp_off: off-state viscous damping of the whole seat [N s/m].
+            fy_off: off-state yield (friction) force of the whole seat [N].
+        """
+        if cp_off < 0 or fy_off < 0:
+            raise ParameterError(
+                f"off-state damping and yield must be >= 0, got {cp_off} N s/m, {fy_off} N"
+            )
+        n = self.n_dampers
+        return replace(
+            self,
+            cp_coeffs=(*self.cp_coeffs[:3], cp_off / n),
+            fy_coeffs=(*self.fy_coeffs[:3], fy_off / n),
+        )
+
+    def yield_force(self, current):
+        """Seat yield force n Fy(I) [N] at current ``current`` [A]."""
+        return self.n_dampers * _cubic(self.fy_coeffs, np.asarray(current, dtype=float))
+
+    def viscous(self, current):
+        """Seat post-yield damping n Cp(I) [N s/m] at current ``current`` [A]."""
+        return self.n_dampers * _cubic(self.cp_coeffs, np.asarray(current, dtype=float))
+
+    def force(self, current, velocity):
+        """Resisting force F(I, v) [N] of all dampers (Eq. 4.3); sign of ``velocity``."""
+        v = np.asarray(velocity, dtype=float)
+        return self.viscous(current) * v + self.yield_force(current) * np.tanh(v / self.v_eps)
+
+    def current_for_force(self, force: float, velocity: float) -> float:
+        """Current [A] that makes the dampers deliver ``force`` at ``velocity``.
+
+        The semi-active limits: a desired force against the dissipative
+        direction (``force * velocity <= 0``) gives 0 A (the damper cannot
+        push); the result is clipped to 0 - ``current_max``, so the delivered
+        force lies between the off- and on-state forces at that velocity.
+        Solved with Brent's method on the monotone cubic (reference
+        implementation; the compiled kernel uses safeguarded Newton).
+        """
+        if force * velocity <= 0.0:
+            return 0.0
+        target = abs(force)
+        speed = abs(velocity)
+
+        def residual(i: float) -> float:
+            return float(self.force(i, speed)) - target
+
+        if residual(0.0) >= 0.0:
+            return 0.0
+        if residual(self.current_max) <= 0.0:
+            return self.current_max
+        return brentq(residual, 0.0, self.current_max, xtol=1e-14, rtol=1e-14)
+
+
+def lag_coefficient(tau_s: float, dt: float) -> float:
+    """Discrete coefficient of the first-order lag d f_f/dt = (f_d - f_f)/tau (Eq. 3.3).
+
+    The exact zero-order-hold step is ``f_f += a (f_d - f_f)`` with
+    ``a = 1 - exp(-dt/tau)``; ``tau = 0`` gives ``a = 1`` (no lag).
+    """
+    if tau_s < 0:
+        raise ParameterError(f"lag tau must be >= 0 [s], got {tau_s}")
+    if tau_s == 0.0:
+        return 1.0
+    return 1.0 - math.exp(-dt / tau_s)

@@ -1,0 +1,172 @@
+"""Seat models: find the MJCF files, apply parameters through ``MjSpec``, compile.
+
+A *plant* is a compiled model plus what the runners need to know about it:
+the kernel's ports (which joint the damper strokes, which dof is the seat),
+the named measurement channels and the supported mass and stiffness.
+"""
+
+from __future__ import annotations
+
+import importlib.resources
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from .errors import ModelFileError, ParameterError
+from .kernel import KernelPorts, userdata_size
+from .occupants import get_occupant
+from .units import N_PER_MM, G
+
+SUSPENSION_STIFFNESS_N_PER_M = 70.0 * N_PER_MM
+"""Seat suspension spring, both columns together [N/m] (seat-physics.md 1)."""
+
+
+def mjcf_dir() -> Path:
+    """Folder holding the MJCF models: the installed package's, else the repository's."""
+    packaged = importlib.resources.files("seatmj") / "mjcf"
+    if packaged.is_dir():
+        return Path(str(packaged))
+    repo = Path(__file__).resolve().parents[2] / "mjcf"
+    if repo.is_dir():
+        return repo
+    raise ModelFileError(
+        "cannot find the seatmj MJCF folder (neither packaged nor in the repository)"
+    )
+
+
+def model_file(name: str) -> Path:
+    """Path of the model file ``name`` (e.g. ``sdof_seat.xml``); clear error if missing."""
+    path = mjcf_dir() / name
+    if not path.is_file():
+        raise ModelFileError(f"model file not found: {path}")
+    return path
+
+
+def load_spec(path: Path) -> mujoco.MjSpec:
+    """Parse an MJCF file into an ``MjSpec`` (``<include>`` resolves beside it)."""
+    path = Path(path)
+    if not path.is_file():
+        raise ModelFileError(f"model file not found: {path}")
+    try:
+        return mujoco.MjSpec.from_file(str(path))
+    except ValueError as exc:
+        raise ModelFileError(f"cannot parse model file {path}: {exc}") from None
+
+
+@dataclass(frozen=True)
+class Channel:
+    """A measured acceleration: one axis of a ``framelinacc`` sensor.
+
+    ``absolute`` channels are vertical: the floor's acceleration is added back
+    to the floor-frame reading.
+    """
+
+    name: str
+    sensor: str
+    axis: int
+    absolute: bool
+
+
+@dataclass(frozen=True)
+class Plant:
+    """A compiled seat model and its interface to the runners."""
+
+    name: str
+    model: mujoco.MjModel = field(repr=False)
+    model_file: Path
+    ports: KernelPorts
+    channels: tuple[Channel, ...]
+    supported_mass_kg: float
+    stiffness_n_per_m: float
+    qpos0: np.ndarray = field(repr=False)
+
+    def channel_index(self, channel: Channel) -> int:
+        sensor = self.model.sensor(channel.sensor)
+        return int(sensor.adr[0]) + channel.axis
+
+    @property
+    def channel_names(self) -> tuple[str, ...]:
+        return tuple(c.name for c in self.channels)
+
+
+@dataclass(frozen=True)
+class SdofSeat:
+    """Parameters of the SDOF seat (Eq. 1.16).
+
+    Attributes:
+        mass_kg: effective occupied seat mass M [kg].
+        stiffness_n_per_m: suspension spring K [N/m].
+        timestep_s: integration step [s].
+    """
+
+    mass_kg: float
+    stiffness_n_per_m: float = SUSPENSION_STIFFNESS_N_PER_M
+    timestep_s: float = 1e-4
+
+    def __post_init__(self) -> None:
+        if not self.mass_kg > 0:
+            raise ParameterError(f"seat mass must be positive, got {self.mass_kg} kg")
+        if not self.stiffness_n_per_m > 0:
+            raise ParameterError(
+                f"spring stiffness must be positive, got {self.stiffness_n_per_m} N/m"
+            )
+        if not self.timestep_s > 0:
+            raise ParameterError(f"timestep must be positive, got {self.timestep_s} s")
+
+    @classmethod
+    def for_occupant(cls, occupant: str, **kwargs) -> SdofSeat:
+        """SDOF seat carrying the effective mass of an occupant preset."""
+        return cls(mass_kg=get_occupant(occupant).effective_seat_mass_kg, **kwargs)
+
+    @property
+    def natural_frequency_hz(self) -> float:
+        return float(np.sqrt(self.stiffness_n_per_m / self.mass_kg) / (2 * np.pi))
+
+    def build(self) -> Plant:
+        path = model_file("sdof_seat.xml")
+        spec = load_spec(path)
+        spec.body("seat").first_geom().mass = self.mass_kg
+        joint = spec.joint("seat_z")
+        joint.stiffness[0] = self.stiffness_n_per_m
+        # spring reference: static equilibrium at z = 0 under gravity
+        joint.springref = self.mass_kg * G / self.stiffness_n_per_m
+        spec.option.timestep = self.timestep_s
+        spec.option.gravity = [0.0, 0.0, -G]
+        model = compile_spec(spec, path)
+        jnt = model.joint("seat_z")
+        ports = KernelPorts(
+            piston_qpos=int(jnt.qposadr[0]),
+            piston_dof=int(jnt.dofadr[0]),
+            seat_dof=int(jnt.dofadr[0]),
+            damper_actuator=model.actuator("mr_damper").id,
+            friction_dof=int(jnt.dofadr[0]),
+        )
+        channels = (
+            Channel("seat_z", "seat_acc", 2, absolute=True),
+            Channel("base_z", "floor_acc", 2, absolute=True),
+        )
+        return Plant(
+            name="sdof",
+            model=model,
+            model_file=path,
+            ports=ports,
+            channels=channels,
+            supported_mass_kg=self.mass_kg,
+            stiffness_n_per_m=self.stiffness_n_per_m,
+            qpos0=model.qpos0.copy(),
+        )
+
+
+def compile_spec(spec: mujoco.MjSpec, path: Path) -> mujoco.MjModel:
+    """Compile a spec with room for the kernel's userdata; clear error on failure."""
+    try:
+        model = spec.compile()
+        nbody = model.nbody
+        if model.nuserdata < userdata_size(nbody):
+            spec.nuserdata = userdata_size(nbody)
+            model = spec.compile()
+    except ValueError as exc:
+        raise ModelFileError(f"cannot compile model {path}: {exc}") from None
+    return model

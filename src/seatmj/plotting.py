@@ -1,0 +1,46 @@
+"""Plots of seatmj results.  Each function takes ``ax=None`` and returns the axes."""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def _axes(ax):
+    if ax is None:
+        import matplotlib.pyplot as plt
+
+        _, ax = plt.subplots()
+    return ax
+
+
+def plot_transmissibility(result, ax=None, channels=None, label_prefix: str = "", **style):
+    """Log-log |T| against frequency for each channel of a :class:`SweepResult`."""
+    ax = _axes(ax)
+    names = channels or [c for c in result.transmissibility if c != "base_z"]
+    for name in names:
+        ax.loglog(
+            result.frequency_hz,
+            result.transmissibility[name],
+            label=f"{label_prefix}{name}",
+            **style,
+        )
+    ax.axhline(1.0, color="0.6", lw=0.8, ls=":")
+    ax.set_xlabel("frequency [Hz]")
+    ax.set_ylabel("acceleration transmissibility [-]")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend()
+    return ax
+
+
+def plot_curves(frequency_hz, curves: dict[str, np.ndarray], ax=None, title: str = ""):
+    """Log-log plot of several named transmissibility curves over one frequency axis."""
+    ax = _axes(ax)
+    for label, values in curves.items():
+        ax.loglog(frequency_hz, values, label=label)
+    ax.axhline(1.0, color="0.6", lw=0.8, ls=":")
+    ax.set_xlabel("frequency [Hz]")
+    ax.set_ylabel("transmissibility [-]")
+    ax.set_title(title)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize="small")
+    return ax

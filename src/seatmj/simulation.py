@@ -1,0 +1,182 @@
+"""One simulation run: a plant, a floor excitation, a controller, stepped in batches.
+
+Stepping goes through ``mujoco.rollout`` (C++ loop, GIL released, per-step
+state and sensor data), with the control callback installed around every
+batch by :func:`seatmj.callback.installed`.  After every batch the run checks
+the kernel's error code, the reference callback's exception, MuJoCo's
+warnings and the finiteness of the state, and raises
+:class:`~seatmj.errors.SimulationError` naming what went wrong: a run never
+returns numbers from a diverged simulation.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+from mujoco import rollout
+
+from . import kernel
+from .callback import installed
+from .controllers import Controller, FieldOff
+from .damper import MRDamper
+from .errors import ParameterError, SimulationError
+from .excitation import NoExcitation
+from .models import Plant
+
+FRICTION_WIDTH_M_PER_S = 1e-3
+"""tanh width of the seat's Coulomb friction [m/s].
+
+A friction force computed from the current velocity is explicit: it acts as a
+damping F/w, and chatters once F dt / (M w) exceeds ~1.  At 1e-3 m/s the SDOF
+seat (93 kg, 80 N, 17.2 Hz, 0.2 g) gives the same fundamental |T| as a scipy
+integration of ideal Coulomb friction (0.551 vs 0.550, mujoco-notes.md), and
+F dt / (M w) = 0.09 at dt = 0.1 ms.
+"""
+
+_STATE_SPEC = mujoco.mjtState.mjSTATE_FULLPHYSICS
+
+
+@dataclass(frozen=True)
+class Trace:
+    """Per-step signals of a batch, all at the step's start time ``time``.
+
+    Attributes:
+        time: [s], shape (n,).
+        qpos, qvel: state at ``time`` (relative to the floor), (n, nq), (n, nv).
+        sensordata: sensors at ``time`` (floor-frame readings), (n, nsensordata).
+        log: the kernel's step log, (n, len(kernel.LOG_COLUMNS)).
+    """
+
+    time: np.ndarray
+    qpos: np.ndarray
+    qvel: np.ndarray
+    sensordata: np.ndarray
+    log: np.ndarray
+
+    def column(self, name: str) -> np.ndarray:
+        """A column of the step log by name (see ``kernel.LOG_COLUMNS``)."""
+        return self.log[:, kernel.LOG_COLUMNS.index(name)]
+
+    @property
+    def floor_accel(self) -> np.ndarray:
+        return self.column("floor_accel")
+
+
+class Simulation:
+    """A seat run: fresh ``MjData`` at the plant's rest state, own controller state.
+
+    Args:
+        plant: the compiled seat.
+        excitation: floor motion (``seatmj.excitation``).
+        controller: control law (``seatmj.controllers``).
+        damper: MR damper parameters.
+        friction_n: Coulomb friction force of the whole seat [N] (>= 0).
+        fast: use the compiled callback (default) or the plain-Python reference.
+    """
+
+    def __init__(
+        self,
+        plant: Plant,
+        excitation=None,
+        controller: Controller | None = None,
+        damper: MRDamper | None = None,
+        friction_n: float = 0.0,
+        fast: bool = True,
+    ) -> None:
+        if not friction_n >= 0:
+            raise ParameterError(f"friction force must be >= 0 N, got {friction_n}")
+        self.plant = plant
+        self.model = plant.model
+        self.excitation = excitation if excitation is not None else NoExcitation()
+        self.controller = controller if controller is not None else FieldOff()
+        self.damper = damper if damper is not None else MRDamper()
+        self.friction_n = float(friction_n)
+        self.data = mujoco.MjData(self.model)
+        self.data.qpos[:] = plant.qpos0
+        kernel.encode(
+            self.model,
+            self.data,
+            plant.ports,
+            self.excitation,
+            self.controller,
+            self.damper,
+            self.friction_n,
+            FRICTION_WIDTH_M_PER_S,
+        )
+        if fast:
+            self.callback = kernel.compiled_callback()
+            self._reference = None
+        else:
+            self._reference = kernel.ReferenceCallback(
+                self.data,
+                plant.ports,
+                self.excitation,
+                self.controller,
+                self.damper,
+                self.friction_n,
+                FRICTION_WIDTH_M_PER_S,
+            )
+            self.callback = self._reference
+        self.steps = 0
+        self.wall_s = 0.0
+        nstate = mujoco.mj_stateSize(self.model, _STATE_SPEC)
+        self._state = np.empty(nstate)
+
+    @property
+    def time(self) -> float:
+        return float(self.data.time)
+
+    def step(self, nstep: int) -> Trace:
+        """Advance ``nstep`` steps and return their trace."""
+        if nstep < 1:
+            raise ParameterError(f"number of steps must be >= 1, got {nstep}")
+        m, d = self.model, self.data
+        log = np.zeros((nstep, kernel.LOG_WIDTH))
+        kernel.attach_log(d, log)
+        if self._reference is not None:
+            self._reference.log = log
+        mujoco.mj_getState(m, d, self._state, _STATE_SPEC)
+        start = self._state.copy()
+        t0 = time.perf_counter()
+        try:
+            with installed(self.callback):
+                states, sensors = rollout.rollout(m, d, start, nstep=nstep)
+        finally:
+            kernel.detach_log(d)
+        self.wall_s += time.perf_counter() - t0
+        self.steps += nstep
+        states, sensors = states[0], sensors[0]
+        self._check(states, log)
+        mujoco.mj_setState(m, d, states[-1], _STATE_SPEC)
+        both = np.vstack([start[None, :], states[:-1]])
+        nq, nv = m.nq, m.nv
+        return Trace(
+            time=both[:, 0].copy(),
+            qpos=both[:, 1 : 1 + nq].copy(),
+            qvel=both[:, 1 + nq : 1 + nq + nv].copy(),
+            sensordata=sensors.copy(),
+            log=log,
+        )
+
+    def _check(self, states: np.ndarray, log: np.ndarray) -> None:
+        d = self.data
+        if self._reference is not None and self._reference.error is not None:
+            err = self._reference.error
+            raise SimulationError(f"control law failed: {type(err).__name__}: {err}") from err
+        code = int(d.userdata[kernel.ERR])
+        if code != kernel.ERR_OK:
+            raise SimulationError(kernel.ERROR_MESSAGES.get(code, f"kernel error {code}"))
+        for i, w in enumerate(d.warning):
+            if w.number > 0:
+                name = mujoco.mjtWarning(i).name
+                raise SimulationError(
+                    f"MuJoCo warning {name} at t = {self.time:.4f} s "
+                    f"({self.plant.name} seat): the simulation is not trustworthy"
+                )
+        if not (np.all(np.isfinite(states)) and np.all(np.isfinite(log[:, :3]))):
+            raise SimulationError(
+                f"the {self.plant.name} seat simulation diverged (non-finite state)"
+            )

@@ -1,0 +1,246 @@
+"""Stepped-sine transmissibility experiments.
+
+At each drive frequency a fresh run starts from the seat's rest state under a
+constant-amplitude sine floor acceleration.  It is stepped in measurement
+blocks of whole periods; the transmissibility of every channel is the
+single-bin DFT amplitude of its absolute acceleration at the drive frequency
+over the floor's.  Settling is decided by convergence: the point is taken
+when two consecutive blocks agree within ``rtol`` on every channel (or, for a
+response that never settles, e.g. rattle across a clearance, when
+``max_time_s`` runs out: the point is then flagged ``converged = False`` and
+its block-to-block spread is reported).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Callable, Sequence
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .controllers import Controller
+from .damper import MRDamper
+from .errors import ParameterError
+from .excitation import Sine
+from .io import prepare_output_dir, save_figure, write_csv, write_json
+from .metrics import single_bin_dft
+from .models import Plant
+from .simulation import Simulation, Trace
+
+
+@dataclass(frozen=True)
+class SweepSettings:
+    """Numerical settings of the stepped sine.
+
+    Attributes:
+        min_block_s: shortest measurement block [s].
+        min_periods: fewest whole periods in a block [-].
+        rtol: block-to-block relative change of |T| that counts as settled [-].
+        atol: absolute change of |T| that counts as settled (for tiny |T|) [-].
+        max_time_s: longest time simulated at one frequency [s].
+    """
+
+    min_block_s: float = 0.5
+    min_periods: int = 4
+    rtol: float = 5e-4
+    atol: float = 2e-4
+    max_time_s: float = 30.0
+
+    def __post_init__(self) -> None:
+        if not (self.min_block_s > 0 and self.min_periods >= 1 and self.max_time_s > 0):
+            raise ParameterError("sweep settings must be positive")
+        if not (self.rtol > 0 and self.atol >= 0):
+            raise ParameterError("sweep tolerances must be positive")
+
+
+@dataclass(frozen=True)
+class SweepPoint:
+    """The measurement at one drive frequency."""
+
+    frequency_hz: float
+    transmissibility: dict[str, float]
+    settle_time_s: float
+    converged: bool
+    spread: float
+    steps: int
+    wall_s: float
+    window: Trace = field(repr=False)
+
+
+@dataclass
+class SweepResult:
+    """A transmissibility sweep: per-channel |T| against frequency, and its provenance."""
+
+    config: dict
+    frequency_hz: np.ndarray
+    transmissibility: dict[str, np.ndarray]
+    points: list[SweepPoint]
+    stats: dict
+
+    def at(self, channel: str, frequency_hz: float) -> float:
+        """|T| of ``channel`` at the swept frequency closest to ``frequency_hz``."""
+        i = int(np.argmin(np.abs(self.frequency_hz - frequency_hz)))
+        return float(self.transmissibility[channel][i])
+
+    def to_dict(self) -> dict:
+        return {
+            "config": self.config,
+            "frequency_hz": self.frequency_hz,
+            "transmissibility": self.transmissibility,
+            "converged": [p.converged for p in self.points],
+            "settle_time_s": [p.settle_time_s for p in self.points],
+            "stats": self.stats,
+        }
+
+    def write(self, out_dir: Path, plot: bool = True) -> dict[str, Path]:
+        """Write ``sweep.csv``, ``sweep.png`` and, last, ``sweep.json`` into ``out_dir``."""
+        out = prepare_output_dir(out_dir, "sweep.json")
+        names = list(self.transmissibility)
+        paths = {
+            "csv": write_csv(
+                out / "sweep.csv",
+                ["frequency_hz", *names],
+                [self.frequency_hz, *(self.transmissibility[n] for n in names)],
+            )
+        }
+        if plot:
+            import matplotlib
+
+            matplotlib.use("Agg")
+            import matplotlib.pyplot as plt
+
+            from .plotting import plot_transmissibility
+
+            fig, ax = plt.subplots(figsize=(7, 4.5))
+            plot_transmissibility(self, ax=ax)
+            paths["png"] = save_figure(fig, out / "sweep.png")
+            plt.close(fig)
+        payload = dict(self.config)
+        payload.update(self.to_dict())
+        del payload["config"]
+        paths["json"] = write_json(out / "sweep.json", payload)
+        return paths
+
+
+def frequency_grid(fmin: float, fmax: float, points: int) -> np.ndarray:
+    """Log-spaced drive frequencies [Hz]; clear errors for an empty range."""
+    if not (fmin > 0 and fmax > 0):
+        raise ParameterError(f"frequencies must be positive, got fmin={fmin}, fmax={fmax}")
+    if not fmin < fmax:
+        raise ParameterError(f"empty frequency range: fmin={fmin} Hz must be below fmax={fmax} Hz")
+    if points < 2:
+        raise ParameterError(f"a sweep needs at least 2 points, got {points}")
+    return np.geomspace(fmin, fmax, points)
+
+
+def measure_point(
+    plant: Plant,
+    frequency_hz: float,
+    amplitude: float,
+    controller: Controller,
+    damper: MRDamper,
+    friction_n: float = 0.0,
+    settings: SweepSettings = SweepSettings(),
+    fast: bool = True,
+) -> SweepPoint:
+    """Run one drive frequency to steady state and measure every channel's |T|."""
+    sim = Simulation(plant, Sine(amplitude, frequency_hz), controller, damper, friction_n, fast)
+    dt = plant.model.opt.timestep
+    periods = max(settings.min_periods, math.ceil(settings.min_block_s * frequency_hz))
+    nstep = max(2, round(periods / (frequency_hz * dt)))
+    index = {c.name: plant.channel_index(c) for c in plant.channels}
+    previous: dict[str, float] | None = None
+    while True:
+        trace = sim.step(nstep)
+        a0 = trace.floor_accel
+        floor_amp = abs(single_bin_dft(a0, trace.time, frequency_hz))
+        current = {}
+        for ch in plant.channels:
+            signal = trace.sensordata[:, index[ch.name]]
+            if ch.absolute:
+                signal = signal + a0
+            current[ch.name] = abs(single_bin_dft(signal, trace.time, frequency_hz)) / floor_amp
+        if previous is not None:
+            spread = max(abs(current[k] - previous[k]) / max(current[k], 1e-12) for k in current)
+            settled = all(
+                abs(current[k] - previous[k]) <= settings.rtol * current[k] + settings.atol
+                for k in current
+            )
+            if settled or sim.time >= settings.max_time_s:
+                return SweepPoint(
+                    frequency_hz=float(frequency_hz),
+                    transmissibility=current,
+                    settle_time_s=sim.time - nstep * dt,
+                    converged=settled,
+                    spread=float(spread),
+                    steps=sim.steps,
+                    wall_s=sim.wall_s,
+                    window=trace,
+                )
+        previous = current
+
+
+def run_sweep(
+    plant: Plant,
+    frequencies: Sequence[float],
+    amplitude: float,
+    controller: Controller,
+    damper: MRDamper,
+    friction_n: float = 0.0,
+    settings: SweepSettings = SweepSettings(),
+    fast: bool = True,
+    workers: int | None = None,
+    config: dict | None = None,
+    progress: Callable[[int, int], None] | None = None,
+) -> SweepResult:
+    """Stepped-sine sweep of ``plant`` over ``frequencies`` [Hz] at ``amplitude`` [m/s^2].
+
+    Frequencies run in parallel threads (``mujoco.rollout`` releases the GIL;
+    each run has its own ``MjData`` and controller state).  The plain-Python
+    reference callback (``fast=False``) runs one frequency at a time.
+    """
+    freqs = np.asarray(list(frequencies), dtype=float)
+    if freqs.size == 0:
+        raise ParameterError("no frequencies to sweep")
+    if np.any(~np.isfinite(freqs)) or np.any(freqs <= 0):
+        raise ParameterError(f"frequencies must be positive, got {freqs.tolist()}")
+    if not amplitude > 0:
+        raise ParameterError(f"excitation amplitude must be positive, got {amplitude} m/s^2")
+    if workers is None:
+        workers = min(len(freqs), os.cpu_count() or 1, 2)
+    if not fast:
+        workers = 1
+
+    def one(f: float) -> SweepPoint:
+        return measure_point(plant, f, amplitude, controller, damper, friction_n, settings, fast)
+
+    points: list[SweepPoint] = []
+    if workers <= 1:
+        for k, f in enumerate(freqs):
+            points.append(one(f))
+            if progress:
+                progress(k + 1, len(freqs))
+    else:
+        with ThreadPoolExecutor(max_workers=workers) as pool:
+            for k, point in enumerate(pool.map(one, freqs)):
+                points.append(point)
+                if progress:
+                    progress(k + 1, len(freqs))
+    channels = plant.channel_names
+    result = SweepResult(
+        config=dict(config or {}),
+        frequency_hz=freqs,
+        transmissibility={c: np.array([p.transmissibility[c] for p in points]) for c in channels},
+        points=points,
+        stats={
+            "steps": int(sum(p.steps for p in points)),
+            "wall_s": float(sum(p.wall_s for p in points)),
+            "timestep_s": float(plant.model.opt.timestep),
+            "model_file": str(plant.model_file),
+        },
+    )
+    return result
