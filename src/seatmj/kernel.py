@@ -76,8 +76,10 @@ S_FILT = 41  # lagged desired force [N]
 S_VFLOOR = 42  # floor velocity (integrated excitations) [m/s]
 # step log
 LOG_PTR, LOG_CAP, LOG_N = 43, 44, 45
-BODY_MASS = 48  # nbody masses follow
-HEADER_SIZE = BODY_MASS
+FLOOR_MODE = 46  # FLOOR_BODY: xfrc_applied per body; FLOOR_DOF: constant qfrc per dof
+FLOOR_COEF = 48  # FLOOR_BODY: nbody masses [kg]; FLOOR_DOF: nv coefficients [kg]
+HEADER_SIZE = FLOOR_COEF
+FLOOR_BODY, FLOOR_DOF = 0, 1
 MAGIC_VALUE = 7.3575e12  # an unlikely double: the kernel leaves other data alone
 
 EXC_NPARAM = CTL_KIND - EXC_P
@@ -96,15 +98,15 @@ LOG_COLUMNS = ("time", "floor_accel", "floor_vel", "desired_force", "current", "
 LOG_WIDTH = len(LOG_COLUMNS)
 
 
-def userdata_size(nbody: int) -> int:
-    """``nuserdata`` a model with ``nbody`` bodies needs for the kernel."""
-    return HEADER_SIZE + nbody
+def userdata_size(nbody: int, nv: int) -> int:
+    """``nuserdata`` a model with ``nbody`` bodies and ``nv`` dofs needs for the kernel."""
+    return HEADER_SIZE + max(nbody, nv)
 
 
 # --- the law, written once for the compiled kernel ---------------------------
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _floor_motion(ud, t):
     kind = int(ud[EXC_KIND])
     if kind == EXC_SINE:
@@ -116,7 +118,7 @@ def _floor_motion(ud, t):
     return 0.0, 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _log_sweep_accel(ud, t):
     amp, f0, t1, k = ud[EXC_P], ud[EXC_P + 1], ud[EXC_P + 3], ud[EXC_P + 4]
     if k == 0.0:
@@ -124,30 +126,35 @@ def _log_sweep_accel(ud, t):
     return amp * math.sin(2.0 * math.pi * f0 * t1 / k * (math.exp(k * t / t1) - 1.0))
 
 
-@njit(cache=True)
-def _damper_force(ud, current, v):
+@njit(cache=True, error_model="numpy")
+def _damper_force(ud, current, v, th):
+    """n [Cp(I) v + Fy(I) th] with ``th = tanh(v / v_eps)`` computed once by the caller."""
     cp = ((ud[CP3] * current + ud[CP2]) * current + ud[CP1]) * current + ud[CP0]
     fy = ((ud[FY3] * current + ud[FY2]) * current + ud[FY1]) * current + ud[FY0]
-    return cp * v + fy * math.tanh(v / ud[V_EPS])
+    return cp * v + fy * th
 
 
-@njit(cache=True)
-def _current_for_force(ud, force, v):
-    """Safeguarded Newton on the monotone cubic; semi-active limits included."""
+@njit(cache=True, error_model="numpy")
+def _current_for_force(ud, force, v, th):
+    """Safeguarded Newton on the monotone cubic; semi-active limits included.
+
+    ``th = tanh(v / v_eps)``.  With ``s = |v|`` and ``|th|`` the delivered
+    magnitude is the cubic ``c3 I^3 + c2 I^2 + c1 I + c0`` (``c_k = Cp_k s +
+    Fy_k |th|``), increasing on the valid range.
+    """
     if force * v <= 0.0:
         return 0.0
-    target = abs(force)
     speed = abs(v)
+    ath = abs(th)
     i_max = ud[I_MAX]
-    if _damper_force(ud, 0.0, speed) >= target:
+    c3 = ud[CP3] * speed + ud[FY3] * ath
+    c2 = ud[CP2] * speed + ud[FY2] * ath
+    c1 = ud[CP1] * speed + ud[FY1] * ath
+    c0 = ud[CP0] * speed + ud[FY0] * ath - abs(force)
+    if c0 >= 0.0:
         return 0.0
-    if _damper_force(ud, i_max, speed) <= target:
+    if ((c3 * i_max + c2) * i_max + c1) * i_max + c0 <= 0.0:
         return i_max
-    th = math.tanh(speed / ud[V_EPS])
-    c3 = ud[CP3] * speed + ud[FY3] * th
-    c2 = ud[CP2] * speed + ud[FY2] * th
-    c1 = ud[CP1] * speed + ud[FY1] * th
-    c0 = ud[CP0] * speed + ud[FY0] * th - target
     lo, hi = 0.0, i_max
     x = 0.5 * i_max
     for _ in range(60):
@@ -169,15 +176,20 @@ def _current_for_force(ud, force, v):
     return x
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def control_step(t, qpos, qvel, ctrl, qfrc_applied, xfrc_applied, ud):
     """One call of the control callback on the arrays of one ``mjData``."""
     nbody = int(ud[NBODY])
     a0, v0 = _floor_motion(ud, t)
 
     # 2. floor frame: inertial force -m a0 on every body, at its CoM
-    for b in range(1, nbody):
-        xfrc_applied[6 * b + 2] = -ud[BODY_MASS + b] * a0
+    if int(ud[FLOOR_MODE]) == FLOOR_DOF:
+        for j in range(qvel.shape[0]):
+            qfrc_applied[j] = -ud[FLOOR_COEF + j] * a0
+    else:
+        qfrc_applied[:] = 0.0
+        for b in range(1, nbody):
+            xfrc_applied[6 * b + 2] = -ud[FLOOR_COEF + b] * a0
 
     # 3. control law -> desired force or current
     v = qvel[int(ud[PISTON_DOF])]
@@ -191,12 +203,13 @@ def control_step(t, qpos, qvel, ctrl, qfrc_applied, xfrc_applied, ud):
         desired = ud[CTL_P] * v_seat if v_seat * v >= 0.0 else 0.0
     elif kind == CTL_GROUNDHOOK:
         desired = -ud[CTL_P] * v0 if -v0 * v >= 0.0 else 0.0
+    th = math.tanh(v / ud[V_EPS])
     if desired == desired:  # a force law: lag, then invert the damper model
         filt = ud[S_FILT] + ud[LAG_A] * (desired - ud[S_FILT])
         ud[S_FILT] = filt
-        current = _current_for_force(ud, filt, v)
+        current = _current_for_force(ud, filt, v, th)
         desired = filt
-    force = _damper_force(ud, current, v)
+    force = _damper_force(ud, current, v, th)
 
     # 4. Coulomb friction of the seat
     fdof = int(ud[FRIC_DOF])
@@ -209,7 +222,7 @@ def control_step(t, qpos, qvel, ctrl, qfrc_applied, xfrc_applied, ud):
         force = 0.0
         friction = 0.0
     ctrl[int(ud[DAMPER_ACT])] = -force
-    qfrc_applied[fdof] = -friction
+    qfrc_applied[fdof] -= friction
 
     # floor velocity of integrated excitations: trapezoid to the next step
     if int(ud[EXC_KIND]) == EXC_LOG_SWEEP:
@@ -362,7 +375,7 @@ def _build_cfunc() -> None:
     )
     nwords = w_ud + 1
 
-    @cfunc(types.void(types.voidptr, types.voidptr))
+    @cfunc(types.void(types.voidptr, types.voidptr), error_model="numpy")
     def _mjcb_control(m_ptr, d_ptr):
         words = carray(d_ptr, (nwords,), np.int64)
         ud_ptr = _as_f64_ptr(words[w_ud])
@@ -370,7 +383,7 @@ def _build_cfunc() -> None:
             return  # not a seatmj run: leave this mjData alone
         head = carray(ud_ptr, (HEADER_SIZE,))
         nq, nv, nu, nbody = int(head[NQ]), int(head[NV]), int(head[NU]), int(head[NBODY])
-        ud = carray(ud_ptr, (HEADER_SIZE + nbody,))
+        ud = carray(ud_ptr, (HEADER_SIZE + max(nbody, nv),))
         t = carray(d_ptr, (nwords,), np.float64)[w_time]
         control_step(
             t,
@@ -422,10 +435,9 @@ def encode(
 ) -> None:
     """Write one run's parameters and initial state into ``data.userdata``."""
     ud = data.userdata
-    if ud.size < userdata_size(model.nbody):
-        raise CallbackError(
-            f"model has nuserdata={ud.size}; the kernel needs {userdata_size(model.nbody)}"
-        )
+    need = userdata_size(model.nbody, model.nv)
+    if ud.size < need:
+        raise CallbackError(f"model has nuserdata={ud.size}; the kernel needs {need}")
     check_layout(layout(), model, data)
     ud[:] = 0.0
     ud[MAGIC] = MAGIC_VALUE
@@ -454,7 +466,33 @@ def encode(
         ports.friction_dof,
     )
     ud[S_VFLOOR] = excitation.initial_velocity() if excitation.kind != EXC_NONE else 0.0
-    ud[BODY_MASS : BODY_MASS + model.nbody] = model.body_mass
+    ud[FLOOR_MODE] = floor_mode(model)
+    if ud[FLOOR_MODE] == FLOOR_DOF:
+        ud[FLOOR_COEF : FLOOR_COEF + model.nv] = floor_dof_coefficients(model)
+    else:
+        ud[FLOOR_COEF : FLOOR_COEF + model.nbody] = model.body_mass
+
+
+def floor_mode(model: mujoco.MjModel) -> int:
+    """FLOOR_DOF when every joint is a slide (the CoM Jacobians are then constant)."""
+    slide = mujoco.mjtJoint.mjJNT_SLIDE
+    return FLOOR_DOF if all(t == slide for t in model.jnt_type) else FLOOR_BODY
+
+
+def floor_dof_coefficients(model: mujoco.MjModel) -> np.ndarray:
+    """``c = sum_b m_b J_com,b,z``: the generalized floor inertial force is ``-a0 c``.
+
+    Exact for slide-only models, whose Jacobians do not depend on the
+    configuration; the result equals applying ``-m_b a0`` at every CoM.
+    """
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    jacp = np.zeros((3, model.nv))
+    coef = np.zeros(model.nv)
+    for b in range(1, model.nbody):
+        mujoco.mj_jacBodyCom(model, data, jacp, None, b)
+        coef += model.body_mass[b] * jacp[2]
+    return coef
 
 
 def attach_log(data: mujoco.MjData, log: np.ndarray) -> None:
@@ -527,7 +565,8 @@ class ReferenceCallback:
         if self._lag_a is None:
             self._lag_a = lag_coefficient(self.damper.tau_s, dt)
         a0, v0 = self._floor(t)
-        data.xfrc_applied[1:, 2] = -model.body_mass[1:] * a0
+        data.xfrc_applied[1:, 2] = -model.body_mass[1:] * a0  # applied at every CoM
+        data.qfrc_applied[:] = 0.0
         p = self.ports
         v = data.qvel[p.piston_dof]
         inputs = ControlInputs(
@@ -551,7 +590,7 @@ class ReferenceCallback:
         if not (math.isfinite(force) and math.isfinite(friction)):
             raise FloatingPointError(f"non-finite damper force {force} at t = {t} s")
         data.ctrl[p.damper_actuator] = -force
-        data.qfrc_applied[p.friction_dof] = -friction
+        data.qfrc_applied[p.friction_dof] -= friction
         if self.excitation.kind == EXC_LOG_SWEEP:
             self._v_floor = v0 + 0.5 * dt * (a0 + float(self.excitation.acceleration(t + dt)))
         ud = data.userdata

@@ -163,9 +163,9 @@ def compile_spec(spec: mujoco.MjSpec, path: Path) -> mujoco.MjModel:
     """Compile a spec with room for the kernel's userdata; clear error on failure."""
     try:
         model = spec.compile()
-        nbody = model.nbody
-        if model.nuserdata < userdata_size(nbody):
-            spec.nuserdata = userdata_size(nbody)
+        need = userdata_size(model.nbody, model.nv)
+        if model.nuserdata < need:
+            spec.nuserdata = need
             model = spec.compile()
     except ValueError as exc:
         raise ModelFileError(f"cannot compile model {path}: {exc}") from None

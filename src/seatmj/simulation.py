@@ -144,6 +144,10 @@ class Simulation:
         try:
             with installed(self.callback):
                 states, sensors = rollout.rollout(m, d, start, nstep=nstep)
+        except Exception as exc:
+            if self._reference is not None and self._reference.error is not None:
+                self._raise_law_error()
+            raise SimulationError(f"stepping the {self.plant.name} seat failed: {exc}") from exc
         finally:
             kernel.detach_log(d)
         self.wall_s += time.perf_counter() - t0
@@ -161,11 +165,14 @@ class Simulation:
             log=log,
         )
 
+    def _raise_law_error(self) -> None:
+        err = self._reference.error
+        raise SimulationError(f"control law failed: {type(err).__name__}: {err}") from err
+
     def _check(self, states: np.ndarray, log: np.ndarray) -> None:
         d = self.data
         if self._reference is not None and self._reference.error is not None:
-            err = self._reference.error
-            raise SimulationError(f"control law failed: {type(err).__name__}: {err}") from err
+            self._raise_law_error()
         code = int(d.userdata[kernel.ERR])
         if code != kernel.ERR_OK:
             raise SimulationError(kernel.ERROR_MESSAGES.get(code, f"kernel error {code}"))

@@ -5,7 +5,7 @@ constant-amplitude sine floor acceleration.  It is stepped in measurement
 blocks of whole periods; the transmissibility of every channel is the
 single-bin DFT amplitude of its absolute acceleration at the drive frequency
 over the floor's.  Settling is decided by convergence: the point is taken
-when two consecutive blocks agree within ``rtol`` on every channel (or, for a
+when ``settle_blocks`` consecutive block-to-block changes are all within ``rtol`` on every channel (or, for a
 response that never settles, e.g. rattle across a clearance, when
 ``max_time_s`` runs out: the point is then flagged ``converged = False`` and
 its block-to-block spread is reported).
@@ -41,17 +41,22 @@ class SweepSettings:
         min_periods: fewest whole periods in a block [-].
         rtol: block-to-block relative change of |T| that counts as settled [-].
         atol: absolute change of |T| that counts as settled (for tiny |T|) [-].
+        settle_blocks: consecutive settled changes required (guards against a
+            beating transient that agrees by chance) [-].
         max_time_s: longest time simulated at one frequency [s].
     """
 
     min_block_s: float = 0.5
     min_periods: int = 4
-    rtol: float = 5e-4
-    atol: float = 2e-4
+    rtol: float = 2e-4
+    atol: float = 1e-5
+    settle_blocks: int = 2
     max_time_s: float = 30.0
 
     def __post_init__(self) -> None:
         if not (self.min_block_s > 0 and self.min_periods >= 1 and self.max_time_s > 0):
+            raise ParameterError("sweep settings must be positive")
+        if self.settle_blocks < 1:
             raise ParameterError("sweep settings must be positive")
         if not (self.rtol > 0 and self.atol >= 0):
             raise ParameterError("sweep tolerances must be positive")
@@ -154,6 +159,7 @@ def measure_point(
     nstep = max(2, round(periods / (frequency_hz * dt)))
     index = {c.name: plant.channel_index(c) for c in plant.channels}
     previous: dict[str, float] | None = None
+    streak = 0
     while True:
         trace = sim.step(nstep)
         a0 = trace.floor_accel
@@ -166,10 +172,12 @@ def measure_point(
             current[ch.name] = abs(single_bin_dft(signal, trace.time, frequency_hz)) / floor_amp
         if previous is not None:
             spread = max(abs(current[k] - previous[k]) / max(current[k], 1e-12) for k in current)
-            settled = all(
+            agree = all(
                 abs(current[k] - previous[k]) <= settings.rtol * current[k] + settings.atol
                 for k in current
             )
+            streak = streak + 1 if agree else 0
+            settled = streak >= settings.settle_blocks
             if settled or sim.time >= settings.max_time_s:
                 return SweepPoint(
                     frequency_hz=float(frequency_hz),

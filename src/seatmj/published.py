@@ -1,0 +1,39 @@
+"""Published numbers seatmj is held against (seat-physics.md; Hiemenz 2007).
+
+Each constant names the dissertation's figure, table or section.  Fractions
+are reductions ``1 - T / T_reference``.
+"""
+
+ROTOR_1P_HZ = 4.3
+"""SH-60 main rotor 1P [Hz] (seat-physics.md 4)."""
+ROTOR_4P_HZ = 17.2
+"""Four blades: 4P [Hz]."""
+ROTOR_8P_HZ = 34.4
+"""8P [Hz]."""
+
+# --- SDOF design (Chapter 2, seat-physics.md 4) ---
+SDOF_95M_RESONANCE_HZ = 4.4
+SDOF_PEAK_T = {0.15: 3.51, 1.0: 1.16}
+"""Peak transmissibility at off-state damping ratio zeta."""
+
+FIG_2_4_REDUCTION_4P = {
+    # zeta: (no friction, 80 N friction); 95th male, 0.2 g, 17.2 Hz
+    0.0: (0.93, 0.60),
+    0.15: (0.89, 0.53),
+    0.20: (0.86, 0.50),
+    0.50: (0.71, 0.35),
+    1.0: (0.45, 0.08),
+}
+FIG_2_4_FRICTION_N = 80.0
+
+FIG_4_7_REDUCTION = {"4p": 0.77, "8p": 0.91}
+"""SDOF skyhook prediction, 50th male, measured damper parameters (Fig. 4.7)."""
+
+# --- Multibody vibration (Chapter 4, calibration case 50th male 0.2 g) ---
+TABLE_4_1_CALIBRATION = {
+    "4p_vertical": 0.61,
+    "rocking_longitudinal": 0.85,
+    "rocking_vertical": 0.80,
+    "1p_vertical": -0.08,
+    "skyhook_4p_attenuation": 0.77,
+}

@@ -1,0 +1,52 @@
+"""Shared fixtures and checks for the seatmj tests."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import pytest
+
+from seatmj import kernel
+from seatmj.models import SdofSeat
+from seatmj.units import G
+
+
+@pytest.fixture(autouse=True)
+def no_leftover_callback():
+    """Fail any test that leaves a MuJoCo control callback installed."""
+    assert mujoco.get_mjcb_control() is None, "a callback was installed before the test"
+    yield
+    leftover = mujoco.get_mjcb_control()
+    if leftover is not None:
+        mujoco.set_mjcb_control(None)
+        pytest.fail(f"test left mjcb_control installed: {leftover!r}")
+
+
+@pytest.fixture(scope="session", autouse=True)
+def compiled_kernel():
+    """Compile the kernel once, before any thread needs it."""
+    return kernel.compiled_callback()
+
+
+@pytest.fixture(scope="session")
+def sdof_50m():
+    return SdofSeat.for_occupant("50m").build()
+
+
+@pytest.fixture(scope="session")
+def sdof_95m():
+    return SdofSeat.for_occupant("95m").build()
+
+
+A_02G = 0.2 * G
+"""The test stand's floor amplitude, 0.2 g [m/s^2] (seat-physics.md 6)."""
+
+
+def assert_dissipative(trace, plant, atol: float = 1e-9) -> None:
+    """Semi-active check: the damper power F v is >= 0 at every step of ``trace``."""
+    v = trace.qvel[:, plant.ports.piston_dof]
+    force = trace.column("damper_force")
+    power = force * v
+    worst = power.min()
+    assert worst >= -atol, f"damper injected power: min F*v = {worst} W"
+    assert np.all(np.isfinite(power))

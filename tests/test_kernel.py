@@ -1,0 +1,192 @@
+"""The control callback: fast path vs reference, global-state safety, errors, determinism."""
+
+from __future__ import annotations
+
+import threading
+from dataclasses import dataclass
+from typing import ClassVar
+
+import mujoco
+import numpy as np
+import pytest
+
+from seatmj import callback, kernel
+from seatmj.controllers import (
+    CTL_SKYHOOK,
+    ConstantCurrent,
+    Controller,
+    FieldOff,
+    Groundhook,
+    Skyhook,
+)
+from seatmj.damper import MRDamper
+from seatmj.errors import CallbackError, SimulationError
+from seatmj.excitation import LogSweep, Sine
+from seatmj.models import SdofSeat
+from seatmj.simulation import Simulation
+
+from .conftest import A_02G, assert_dissipative
+
+
+def _controllers(plant):
+    m, k = plant.supported_mass_kg, plant.stiffness_n_per_m
+    return {
+        "off": FieldOff(),
+        "constant": ConstantCurrent(0.5),
+        "skyhook": Skyhook.for_seat(m, k),
+        "groundhook": Groundhook.for_seat(m, k),
+    }
+
+
+@pytest.mark.parametrize("law", ["off", "constant", "skyhook", "groundhook"])
+@pytest.mark.parametrize(
+    "case",
+    [
+        dict(excitation=Sine(A_02G, 4.3)),
+        dict(excitation=Sine(0.4 * 9.81, 17.2), tau_s=0.01),
+        dict(excitation=LogSweep(A_02G, 2.0, 20.0, 0.6), friction_n=40.0),
+    ],
+    ids=["sine_1p", "sine_4p_lag10ms", "sweep_friction"],
+)
+def test_fast_path_matches_reference(law, case, sdof_50m):
+    """The compiled kernel and the plain-Python reference give the same trajectories.
+
+    They differ only in the current solver (Newton vs Brent, both to 1e-14),
+    so states agree to ~1e-12 relative.
+    """
+    plant = sdof_50m
+    controller = _controllers(plant)[law]
+    damper = MRDamper(tau_s=case.get("tau_s", 0.0))
+    runs = []
+    for fast in (True, False):
+        sim = Simulation(
+            plant, case["excitation"], controller, damper, case.get("friction_n", 0.0), fast
+        )
+        runs.append(sim.step(6000))
+    fast, ref = runs
+    np.testing.assert_allclose(fast.qpos, ref.qpos, rtol=1e-9, atol=1e-13)
+    np.testing.assert_allclose(fast.qvel, ref.qvel, rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(fast.log, ref.log, rtol=1e-8, atol=1e-9)
+    for trace in runs:
+        assert_dissipative(trace, plant)
+
+
+def test_same_inputs_bit_identical(sdof_50m):
+    plant = sdof_50m
+    sky = _controllers(plant)["skyhook"]
+    a = Simulation(plant, Sine(A_02G, 6.0), sky).step(5000)
+    b = Simulation(plant, Sine(A_02G, 6.0), sky).step(5000)
+    assert np.array_equal(a.qpos, b.qpos) and np.array_equal(a.sensordata, b.sensordata)
+    assert np.array_equal(a.log, b.log)
+
+
+def test_runs_in_a_row_do_not_share_state(sdof_50m):
+    """off, then skyhook with lag, then off again: the two 'off' runs are identical."""
+    plant = sdof_50m
+    exc = Sine(A_02G, 5.0)
+    first = Simulation(plant, exc, FieldOff()).step(4000)
+    Simulation(plant, exc, _controllers(plant)["skyhook"], MRDamper(tau_s=0.02)).step(4000)
+    again = Simulation(plant, exc, FieldOff()).step(4000)
+    assert np.array_equal(first.qpos, again.qpos)
+
+
+def test_concurrent_runs_in_threads_keep_their_own_controllers(sdof_50m):
+    plant = sdof_50m
+    exc = Sine(A_02G, 5.0)
+    laws = _controllers(plant)
+    serial = {name: Simulation(plant, exc, c).step(20000) for name, c in laws.items()}
+    results = {}
+
+    def work(name):
+        results[name] = Simulation(plant, exc, laws[name]).step(20000)
+
+    threads = [threading.Thread(target=work, args=(n,)) for n in laws]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for name in laws:
+        assert np.array_equal(results[name].qpos, serial[name].qpos), name
+    assert not np.array_equal(serial["off"].qpos, serial["skyhook"].qpos)
+
+
+def test_installed_restores_previous_callback_even_on_error():
+    def previous(m, d):
+        pass
+
+    mujoco.set_mjcb_control(previous)
+    try:
+        with pytest.raises(RuntimeError, match="boom"):
+            with callback.installed(kernel.compiled_callback()):
+                assert mujoco.get_mjcb_control() is not previous
+                raise RuntimeError("boom")
+        assert mujoco.get_mjcb_control() is previous
+    finally:
+        mujoco.set_mjcb_control(None)
+
+
+def test_a_different_callback_cannot_overlap(sdof_50m):
+    fast = kernel.compiled_callback()
+    with callback.installed(fast):
+        with callback.installed(fast):  # the shared compiled kernel nests
+            pass
+        with pytest.raises(CallbackError, match="different mjcb_control"):
+            with callback.installed(lambda m, d: None):
+                pass
+    assert mujoco.get_mjcb_control() is None
+
+
+@dataclass(frozen=True)
+class _Exploding(Controller):
+    kind: ClassVar[int] = CTL_SKYHOOK
+    name: ClassVar[str] = "exploding"
+
+    def params(self):
+        return (1000.0,)
+
+    def command(self, inputs):
+        if inputs.time > 0.05:
+            raise ZeroDivisionError("law failed on purpose")
+        return 0.0, float("nan")
+
+
+def test_exception_in_a_control_law_reaches_the_caller(sdof_50m):
+    sim = Simulation(sdof_50m, Sine(A_02G, 5.0), _Exploding(), fast=False)
+    with pytest.raises(SimulationError, match="law failed on purpose"):
+        sim.step(2000)
+    assert mujoco.get_mjcb_control() is None
+
+
+def test_compiled_kernel_error_reaches_the_caller(sdof_50m):
+    sim = Simulation(sdof_50m, Sine(A_02G, 5.0), FieldOff())
+    sim.data.userdata[kernel.FY0] = np.nan  # a corrupted damper parameter
+    with pytest.raises(SimulationError, match="non-finite force"):
+        sim.step(100)
+
+
+def test_diverging_simulation_raises():
+    plant = SdofSeat(mass_kg=80.0, timestep_s=0.1).build()  # omega dt = 3: unstable
+    sim = Simulation(plant, Sine(A_02G, 5.0), FieldOff())
+    with pytest.raises(SimulationError, match="diverged|warning"):
+        for _ in range(50):
+            sim.step(100)
+
+
+def test_kernel_leaves_foreign_data_alone(sdof_50m):
+    """An mjData that encode() did not write is not touched by the kernel."""
+    plant = sdof_50m
+    foreign = mujoco.MjData(plant.model)
+    foreign.ctrl[:] = 12.5
+    with callback.installed(kernel.compiled_callback()):
+        mujoco.mj_step(plant.model, foreign, nstep=10)
+    assert foreign.ctrl[0] == 12.5
+    assert np.all(foreign.xfrc_applied == 0)
+
+
+def test_layout_check_rejects_a_wrong_offset(sdof_50m):
+    from dataclasses import replace
+
+    data = mujoco.MjData(sdof_50m.model)
+    bad = replace(kernel.layout(), qvel=kernel.layout().qpos)
+    with pytest.raises(CallbackError, match="qvel"):
+        kernel.check_layout(bad, sdof_50m.model, data)
