@@ -167,7 +167,7 @@ def test_compiled_kernel_error_reaches_the_caller(sdof_50m):
 def test_diverging_simulation_raises():
     plant = SdofSeat(mass_kg=80.0, timestep_s=0.1).build()  # omega dt = 3: unstable
     sim = Simulation(plant, Sine(A_02G, 5.0), FieldOff())
-    with pytest.raises(SimulationError, match="diverged|warning"):
+    with pytest.raises(SimulationError, match=r"diverged|warning"):
         for _ in range(50):
             sim.step(100)
 

@@ -35,7 +35,10 @@ def test_95th_male_resonance_and_static_deflection():
 def test_peak_transmissibility(zeta):
     simulated, f_peak = peak_transmissibility("95m", zeta)
     assert simulated == pytest.approx(published.SDOF_PEAK_T[zeta], rel=0.02)
-    assert simulated == pytest.approx(sdof_peak_transmissibility(zeta)[0], rel=0.01)
+    t_peak, r_peak = sdof_peak_transmissibility(zeta)
+    assert simulated == pytest.approx(t_peak, rel=0.01)
+    f_n = SdofSeat.for_occupant("95m").natural_frequency_hz
+    assert f_peak == pytest.approx(r_peak * f_n, rel=0.02)
 
 
 @pytest.mark.parametrize("zeta", [0.15, 0.20, 0.50])

@@ -13,6 +13,20 @@ def _axes(ax):
     return ax
 
 
+_TICKS_HZ = (1, 2, 3, 4, 5, 7, 10, 15, 20, 30, 40, 50, 70, 100)
+
+
+def _frequency_axis(ax, frequency_hz) -> None:
+    """Plain-number frequency ticks on a log axis (no overlapping 10^x labels)."""
+    from matplotlib.ticker import FixedLocator, NullFormatter, ScalarFormatter
+
+    lo, hi = float(np.min(frequency_hz)), float(np.max(frequency_hz))
+    ax.xaxis.set_major_locator(FixedLocator([t for t in _TICKS_HZ if lo * 0.95 <= t <= hi * 1.05]))
+    ax.xaxis.set_major_formatter(ScalarFormatter())
+    ax.xaxis.set_minor_formatter(NullFormatter())
+    ax.set_xlabel("frequency [Hz]")
+
+
 def plot_transmissibility(result, ax=None, channels=None, label_prefix: str = "", **style):
     """Log-log |T| against frequency for each channel of a :class:`SweepResult`."""
     ax = _axes(ax)
@@ -25,7 +39,7 @@ def plot_transmissibility(result, ax=None, channels=None, label_prefix: str = ""
             **style,
         )
     ax.axhline(1.0, color="0.6", lw=0.8, ls=":")
-    ax.set_xlabel("frequency [Hz]")
+    _frequency_axis(ax, result.frequency_hz)
     ax.set_ylabel("acceleration transmissibility [-]")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend()
@@ -38,7 +52,7 @@ def plot_curves(frequency_hz, curves: dict[str, np.ndarray], ax=None, title: str
     for label, values in curves.items():
         ax.loglog(frequency_hz, values, label=label)
     ax.axhline(1.0, color="0.6", lw=0.8, ls=":")
-    ax.set_xlabel("frequency [Hz]")
+    _frequency_axis(ax, frequency_hz)
     ax.set_ylabel("transmissibility [-]")
     ax.set_title(title)
     ax.grid(True, which="both", alpha=0.3)
