@@ -57,13 +57,14 @@ def main() -> int:
         f: [reduction_at_4p("95m", z, f) for z in (0.0, 0.15, 0.5, 1.0)] for f in FRICTION_SCAN_N
     }
 
-    print("SDOF design numbers, 95th male (M = %.1f kg, K = 70 N/mm)" % seat.mass_kg)
+    print(f"SDOF design numbers, 95th male (M = {seat.mass_kg:.1f} kg, K = 70 N/mm)")
     print(f"{'quantity':46s} {'published':>10s} {'seatmj':>10s}")
     print(
         f"{'resonance [Hz]':46s} {published.SDOF_95M_RESONANCE_HZ:10.2f} {seat.natural_frequency_hz:10.2f}"
     )
     for z, (t_peak, f_peak) in peaks.items():
-        print(f"{f'peak |T| at zeta {z}':46s} {published.SDOF_PEAK_T[z]:10.2f} {t_peak:10.2f}")
+        label = f"peak |T| at zeta {z} ({f_peak:.2f} Hz)"
+        print(f"{label:46s} {published.SDOF_PEAK_T[z]:10.2f} {t_peak:10.2f}")
     print("Fig. 2.4: 4P reduction vs off-state zeta (0.2 g, 17.2 Hz)")
     print(f"{'zeta':>6s} {'pub 0 N':>9s} {'sim 0 N':>9s} {'pub 80 N':>9s} {'sim 80 N':>9s}")
     for i, z in enumerate(ZETAS):
@@ -113,7 +114,7 @@ def main() -> int:
         )
     ax.set_xlabel("off-state damping ratio zeta [-]")
     ax.set_ylabel("reduction of 4P floor vibration [%]")
-    ax.set_title("Fig. 2.4: SDOF seat, 95th male, 0.2 g at 17.2 Hz (r = %.2f)" % r4p, fontsize=9)
+    ax.set_title(f"Fig. 2.4: SDOF seat, 95th male, 0.2 g at 17.2 Hz (r = {r4p:.2f})", fontsize=9)
     ax.grid(alpha=0.3)
     ax.legend(fontsize="small")
     save_figure(fig, out / "fig_2_4.png")
