@@ -90,7 +90,7 @@ def test_lag_step_response(tau, sdof_50m):
     xfrc = np.zeros(6 * plant.model.nbody)
     filtered = []
     for k in range(400):
-        kernel.control_step(k * dt, qpos, qvel, ctrl, qfrc, xfrc, ud)
+        kernel.control_step(k * dt, qpos, qvel, ctrl, qfrc, xfrc, ud, np.zeros(plant.model.nv))
         filtered.append(ud[kernel.S_FILT])
     t = (np.arange(400) + 1) * dt
     expected = 200.0 * (1 - np.exp(-t / tau)) if tau > 0 else np.full_like(t, 200.0)

@@ -23,7 +23,9 @@ def _add_sweep(sub) -> None:
     p.add_argument("--seat", default="sdof", help="seat model: sdof, unmodified, retrofit")
     who = p.add_mutually_exclusive_group()
     who.add_argument("--occupant", help="occupant preset: 5f, 50m, 95m")
-    who.add_argument("--mass", type=float, help="explicit supported mass [kg]")
+    who.add_argument(
+        "--mass", type=float, help="explicit mass [kg]: SDOF supported mass, or multibody occupant"
+    )
     p.add_argument("--control", default=None, help="off, constant, skyhook, groundhook")
     p.add_argument("--current", type=float, default=0.5, help="constant current [A]")
     p.add_argument("--zeta", type=float, help="replace the off-state damping by this ratio")
@@ -50,7 +52,7 @@ def _cmd_sweep(args) -> int:
         freqs = frequency_grid(args.fmin, args.fmax, args.points)
     job = runners.SweepJob(
         seat=args.seat,
-        occupant=args.occupant,
+        occupant=args.occupant or ("50m" if args.mass is None else None),
         mass_kg=args.mass,
         control=args.control,
         current_a=args.current,
@@ -69,6 +71,112 @@ def _cmd_sweep(args) -> int:
     return 0
 
 
+def _add_modes(sub) -> None:
+    p = sub.add_parser("modes", help="modal analysis about the static equilibrium")
+    p.add_argument("--seat", default="unmodified", help="seat model: sdof, unmodified, retrofit")
+    who = p.add_mutually_exclusive_group()
+    who.add_argument("--occupant", default=None, help="occupant preset: 5f, 50m, 95m")
+    who.add_argument("--mass", type=float, help="explicit mass [kg]")
+    p.add_argument("--cushion", action="store_true", help="soft cushion under the occupant")
+    p.add_argument("--fmax", type=float, default=60.0, help="highest mode reported [Hz]")
+    p.add_argument("--out", type=Path, required=True, help="output folder")
+    p.set_defaults(func=_cmd_modes)
+
+
+def _cmd_modes(args) -> int:
+    from . import runners
+    from .io import prepare_output_dir, write_json
+    from .modes import modes_table
+
+    job = runners.SweepJob(
+        seat=args.seat,
+        occupant=args.occupant if args.occupant or args.mass else "50m",
+        mass_kg=args.mass,
+        cushion=args.cushion,
+        frequencies_hz=(1.0,),
+    )
+    if not args.fmax > 0:
+        raise SeatmjError(f"--fmax must be positive, got {args.fmax}")
+    out = prepare_output_dir(args.out, "modes.json")
+    modes = runners.run_modes(job, fmax_hz=args.fmax)
+    print(modes_table(modes))
+    write_json(
+        out / "modes.json",
+        {
+            "seat": job.seat,
+            "occupant": job.occupant,
+            "mass_kg": job.mass_kg,
+            "cushion": job.cushion,
+            "modes": [
+                {
+                    "frequency_hz": m.frequency_hz,
+                    "damping_ratio": m.damping_ratio,
+                    "participation": m.participation,
+                }
+                for m in modes
+            ],
+        },
+    )
+    print(f"wrote {out / 'modes.json'}")
+    return 0
+
+
+def _add_crash(sub) -> None:
+    p = sub.add_parser("crash", help="crash drop of a seat through a floor pulse")
+    p.add_argument("--seat", default="mrea", help="mrea, retrofit, unmodified")
+    p.add_argument(
+        "--control",
+        default=None,
+        help="MREA: passive, constant-yield, vlea, vpea, cla, stroke-target",
+    )
+    p.add_argument("--occupant", default="50m", help="occupant preset: 5f, 50m, 95m")
+    p.add_argument("--occupant-model", default=None, help="biodynamic (MREA default) or lumped")
+    pulse = p.add_mutually_exclusive_group()
+    pulse.add_argument("--pulse", default=None, help="severe, medium, minor")
+    pulse.add_argument("--pulse-file", default=None, help="CSV with header time_s,accel_g")
+    p.add_argument("--sink-rate", type=float, default=None, help="user pulse sink rate [m/s]")
+    p.add_argument("--peak-g", type=float, default=None, help="user pulse peak [g]")
+    p.add_argument("--tau-ms", type=float, default=0.0, help="lag on the desired force [ms]")
+    p.add_argument("--stroke-m", type=float, default=0.292, help="available stroke [m]")
+    p.add_argument("--cla-z", type=float, default=None, help="CLA gain Z [1/m] (default: tuned)")
+    p.add_argument("--out", type=Path, required=True, help="output folder")
+    p.add_argument("--quiet", action="store_true", help="no summary output")
+    p.set_defaults(func=_cmd_crash)
+
+
+def _cmd_crash(args) -> int:
+    from .crash import CrashJob, run_crash_job, write_crash
+
+    user_pulse = args.sink_rate is not None or args.peak_g is not None
+    job = CrashJob(
+        seat=args.seat,
+        control=args.control,
+        occupant=args.occupant,
+        occupant_model=args.occupant_model,
+        pulse=args.pulse if (args.pulse or args.pulse_file or user_pulse) else "severe",
+        sink_rate=args.sink_rate,
+        peak_g=args.peak_g,
+        pulse_file=args.pulse_file,
+        tau_ms=args.tau_ms,
+        stroke_m=args.stroke_m,
+        cla_z=args.cla_z,
+    )
+    result = run_crash_job(job)
+    paths = write_crash(result, args.out)
+    if not args.quiet:
+        for key in (
+            "stroke_used_m",
+            "bottomed_out",
+            "peak_load_factor_g",
+            "peak_lumbar_load_n",
+            "handover_floor_accel_g",
+            "injury_risk",
+        ):
+            print(f"{key:24s} {result.summary[key]}")
+        print(f"wrote {', '.join(str(p) for p in paths.values())}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog="seatmj",
@@ -77,6 +185,8 @@ def build_parser() -> argparse.ArgumentParser:
     )
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     _add_sweep(sub)
+    _add_modes(sub)
+    _add_crash(sub)
     return parser
 
 

@@ -155,3 +155,62 @@ def lag_coefficient(tau_s: float, dt: float) -> float:
     if tau_s == 0.0:
         return 1.0
     return 1.0 - math.exp(-dt / tau_s)
+
+
+MREA_CP_N_S_PER_M = 2.5 * N_S_PER_MM
+"""Post-yield (off-state) damping of the crash MREA for the seat [N s/m] (seat-physics.md 1)."""
+
+
+@dataclass(frozen=True)
+class MREA:
+    """MR energy absorber of the crash seat: ``F = Cp v + Fy tanh(v / v_eps)``.
+
+    The yield force ``Fy`` is the controlled quantity (0 <= Fy <= ``fy_max_n``).
+    The viscous term ``Cp v`` is a floor no law can go below.  Chapter 3 treats
+    the yield as freely controllable; the default cap, 20 kN, is above every
+    load its laws ask for (16 g of the 95th male's 93 kg is 14.6 kN) and keeps
+    the force continuous as the stroke stops (``v -> 0``).  Set ``fy_max_n`` to
+    study a real MREA's on-state limit (the Chapter 2 design: 13.3 kN at
+    3 m/s, i.e. ~5.8 kN of yield over its 2.5 N s/mm).
+
+    Attributes:
+        cp: viscous damping of the seat's MREAs [N s/m].
+        fy_max_n: largest yield force [N].
+        v_eps: tanh smoothing width [m/s].  Crash velocities are metres per
+            second, so 0.05 m/s is a sharp yield; at the cap the yield's
+            slope ``Fy / w`` on the 11.5 kg seat gives ``Fy dt / (M w) = 0.7``
+            at the 20 us crash timestep: stable, no chatter.
+        tau_s: first-order lag on the desired force [s] (Eq. 3.3).
+    """
+
+    cp: float = MREA_CP_N_S_PER_M
+    fy_max_n: float = 20e3
+    v_eps: float = 0.05
+    tau_s: float = 0.0
+
+    def __post_init__(self) -> None:
+        if not self.cp >= 0:
+            raise ParameterError(f"MREA damping must be >= 0, got {self.cp} N s/m")
+        if not self.fy_max_n > 0:
+            raise ParameterError(f"MREA yield cap must be positive, got {self.fy_max_n} N")
+        if not self.v_eps > 0:
+            raise ParameterError(f"v_eps must be positive, got {self.v_eps} m/s")
+        if not self.tau_s >= 0:
+            raise ParameterError(f"lag tau must be >= 0 [s], got {self.tau_s}")
+
+    @property
+    def current_max(self) -> float:
+        """The controlled quantity's cap (the yield force), for the shared interface."""
+        return self.fy_max_n
+
+    def force(self, yield_n, velocity):
+        v = np.asarray(velocity, dtype=float)
+        return self.cp * v + np.asarray(yield_n, dtype=float) * np.tanh(v / self.v_eps)
+
+    def current_for_force(self, force: float, velocity: float) -> float:
+        """Yield force [N] that delivers ``force`` at ``velocity`` (semi-active limits)."""
+        th = math.tanh(velocity / self.v_eps)
+        if force * velocity <= 0.0 or th == 0.0:
+            return 0.0
+        fy = (abs(force) - self.cp * abs(velocity)) / abs(th)
+        return min(max(fy, 0.0), self.fy_max_n)

@@ -151,3 +151,125 @@ class LogSweep:
 
     def initial_velocity(self) -> float:
         return -self.amplitude / (2.0 * math.pi * self.f0)
+
+
+# --- crash pulses -----------------------------------------------------------
+
+EXC_TRIANGLE = 3
+EXC_TABLE = 4
+
+
+def triangular_pulse_acceleration(t, peak: float, duration: float, t_start: float = 0.0):
+    """Symmetric triangular floor deceleration pulse (the floor's upward acceleration).
+
+    ``a0(t) = peak * (1 - |2 (t - t_start) / T - 1|)`` for ``t_start <= t <= t_start + T``,
+    else 0.  [m/s^2]; the velocity change is ``peak * T / 2``.
+    """
+    tau = (np.asarray(t, dtype=float) - t_start) / duration
+    return np.where((tau >= 0) & (tau <= 1), peak * (1.0 - np.abs(2.0 * tau - 1.0)), 0.0)
+
+
+def triangular_pulse_velocity(
+    t, peak: float, duration: float, sink_rate: float, t_start: float = 0.0
+):
+    """Floor velocity under :func:`triangular_pulse_acceleration` from ``-sink_rate`` [m/s].
+
+    ``v0 = -V + peak T (tau^2)`` for ``tau <= 1/2`` and
+    ``v0 = -V + peak T (1/2 - (1 - tau)^2)`` for ``1/2 < tau <= 1`` (``tau = (t - t0)/T``).
+    """
+    tau = np.clip((np.asarray(t, dtype=float) - t_start) / duration, 0.0, 1.0)
+    rise = peak * duration * tau**2
+    fall = peak * duration * (0.5 - (1.0 - tau) ** 2)
+    return -sink_rate + np.where(tau <= 0.5, rise, fall)
+
+
+@dataclass(frozen=True)
+class TriangularPulse:
+    """Triangular crash pulse: the floor, sinking at ``sink_rate`` [m/s], is stopped
+    by a symmetric triangle of peak ``peak`` [m/s^2]; duration ``T = 2 V / peak``."""
+
+    sink_rate: float
+    peak: float
+    kind = EXC_TRIANGLE
+
+    def __post_init__(self) -> None:
+        if not self.sink_rate > 0:
+            raise ParameterError(f"sink rate must be positive, got {self.sink_rate} m/s")
+        if not self.peak > 0:
+            raise ParameterError(f"pulse peak must be positive, got {self.peak} m/s^2")
+
+    @property
+    def duration(self) -> float:
+        return 2.0 * self.sink_rate / self.peak
+
+    @property
+    def end_time(self) -> float:
+        return self.duration
+
+    def params(self) -> tuple[float, ...]:
+        return (self.peak, self.duration, 0.0, self.sink_rate)
+
+    def acceleration(self, t):
+        return triangular_pulse_acceleration(t, self.peak, self.duration)
+
+    def velocity(self, t):
+        return triangular_pulse_velocity(t, self.peak, self.duration, self.sink_rate)
+
+    def initial_velocity(self) -> float:
+        return -self.sink_rate
+
+
+class TabulatedPulse:
+    """A measured or designed floor acceleration ``accel`` [m/s^2] at times ``time`` [s].
+
+    Resampled once, linearly, onto a uniform grid of step ``dt`` (the model's
+    timestep or finer) so the compiled callback interpolates in O(1).  The
+    floor starts at ``-sink_rate`` with ``sink_rate = integral(a0 dt)`` (it ends
+    at rest) and the run's time starts at the table's first time.
+    """
+
+    kind = EXC_TABLE
+
+    def __init__(self, time, accel, dt: float) -> None:
+        time = np.asarray(time, dtype=float)
+        accel = np.asarray(accel, dtype=float)
+        if time.ndim != 1 or time.shape != accel.shape or time.size < 2:
+            raise ParameterError("a pulse table needs at least two (time, accel) rows")
+        if not np.all(np.isfinite(time)) or not np.all(np.isfinite(accel)):
+            raise ParameterError("the pulse table has non-finite values")
+        if np.any(np.diff(time) <= 0):
+            raise ParameterError("pulse times must increase strictly")
+        if not dt > 0:
+            raise ParameterError(f"resampling step must be positive, got {dt}")
+        self.t0 = float(time[0])
+        n = int(np.ceil((time[-1] - time[0]) / dt)) + 1
+        grid = self.t0 + dt * np.arange(n)
+        a = np.interp(grid, time, accel, right=0.0)
+        v = np.concatenate([[0.0], np.cumsum(0.5 * dt * (a[1:] + a[:-1]))])
+        self.sink_rate = float(v[-1])
+        if not self.sink_rate > 0:
+            raise ParameterError(
+                "the pulse's velocity change must be positive (floor stopped upward)"
+            )
+        self.dt = float(dt)
+        self.table = np.ascontiguousarray(np.column_stack([a, v - self.sink_rate]))
+        self.end_time = float(time[-1])
+        self.peak = float(accel.max())
+        self._time, self._accel = time, accel
+
+    def params(self) -> tuple[float, ...]:
+        return (float(self.table.ctypes.data), float(self.table.shape[0]), self.t0, self.dt)
+
+    def acceleration(self, t):
+        t = np.asarray(t, dtype=float)
+        grid = self.t0 + self.dt * np.arange(self.table.shape[0])
+        return np.interp(t, grid, self.table[:, 0], left=0.0, right=0.0)
+
+    def velocity(self, t):
+        grid = self.t0 + self.dt * np.arange(self.table.shape[0])
+        return np.interp(
+            np.asarray(t, dtype=float), grid, self.table[:, 1], left=-self.sink_rate, right=0.0
+        )
+
+    def initial_velocity(self) -> float:
+        return -self.sink_rate

@@ -44,15 +44,21 @@ from numba import carray, cfunc, njit, types
 from numba.extending import intrinsic
 
 from .controllers import (
+    CTL_CLA,
     CTL_CONSTANT_CURRENT,
+    CTL_CONSTANT_YIELD,
     CTL_GROUNDHOOK,
+    CTL_PASSIVE,
     CTL_SKYHOOK,
+    CTL_STROKE_TARGET,
+    CTL_VLEA,
+    CTL_VPEA,
     ControlInputs,
     Controller,
 )
-from .damper import MRDamper, lag_coefficient
+from .damper import MREA, MRDamper, lag_coefficient
 from .errors import CallbackError
-from .excitation import EXC_LOG_SWEEP, EXC_NONE, EXC_SINE
+from .excitation import EXC_LOG_SWEEP, EXC_NONE, EXC_SINE, EXC_TABLE, EXC_TRIANGLE
 
 # --- userdata layout ---------------------------------------------------------
 # header
@@ -76,9 +82,25 @@ S_FILT = 41  # lagged desired force [N]
 S_VFLOOR = 42  # floor velocity (integrated excitations) [m/s]
 # step log
 LOG_PTR, LOG_CAP, LOG_N = 43, 44, 45
+SEAT_DOF2 = 47  # second dof of the seat's vertical velocity (-1: none)
 FLOOR_MODE = 46  # FLOOR_BODY: xfrc_applied per body; FLOOR_DOF: constant qfrc per dof
-FLOOR_COEF = 48  # FLOOR_BODY: nbody masses [kg]; FLOOR_DOF: nv coefficients [kg]
+# crash: the MREA damper, stroke sign, end stop, biodynamic occupant (seatmj.crash)
+DMP_KIND, MREA_CP, MREA_FY_MAX = 48, 49, 50  # DMP_FITS / DMP_MREA; [N s/m]; [N]
+STROKE_SIGN = 51  # stroke (compression) = STROKE_SIGN * qpos[piston]
+STOP_Z, STOP_K1, STOP_K3 = 52, 53, 54  # end stop (Eq. 1.15): [m], [N/m], [N/m^3]
+BIO = 55  # 1: biodynamic occupant forces (Eqs. 1.5-1.14) on the dofs below
+BIO_DOF = 56  # pelvis, torso, viscera, head dofs: 56..59
+BIO_M = 60  # M2..M5 [kg]: 60..63
+BIO_K2C, BIO_C2C, BIO_K4, BIO_K5 = 64, 65, 66, 67  # [N/m], [N s/m], [N/m], [N/m]
+BIO_ZETA = 68  # zeta2..zeta5: 68..71
+BIO_K2_COEF = 72  # K2 = coef (z2 - z1)^2 [N/m^3]
+BIO_K3 = 73  # K3 polynomial a0, a1, a2 (73..75), below BIO_K3_LIMIT; BIO_K3_BEYOND above
+BIO_K3_LIMIT, BIO_K3_BEYOND = 76, 77
+S_LUMBAR, S_STOP = 78, 79  # last lumbar load and end-stop force [N]
+LOGGED_DOF = 80  # dof whose constraint force (FLEA friction + limits) the log records
+FLOOR_COEF = 96  # FLOOR_BODY: nbody masses [kg]; FLOOR_DOF: nv coefficients [kg]
 HEADER_SIZE = FLOOR_COEF
+DMP_FITS, DMP_MREA = 0, 1
 FLOOR_BODY, FLOOR_DOF = 0, 1
 MAGIC_VALUE = 7.3575e12  # an unlikely double: the kernel leaves other data alone
 
@@ -94,7 +116,17 @@ ERROR_MESSAGES = {
 }
 
 # step log columns
-LOG_COLUMNS = ("time", "floor_accel", "floor_vel", "desired_force", "current", "damper_force")
+LOG_COLUMNS = (
+    "time",
+    "floor_accel",
+    "floor_vel",
+    "desired_force",
+    "current",  # [A]; for the MREA: its yield force [N]
+    "damper_force",
+    "lumbar_load",
+    "stop_force",
+    "constraint_force",  # qfrc_constraint[LOGGED_DOF] of the *previous* step
+)
 LOG_WIDTH = len(LOG_COLUMNS)
 
 
@@ -115,6 +147,31 @@ def _floor_motion(ud, t):
         return amp * math.sin(w * t), -amp / w * math.cos(w * t)
     if kind == EXC_LOG_SWEEP:
         return _log_sweep_accel(ud, t), ud[S_VFLOOR]
+    if kind == EXC_TRIANGLE:
+        peak, duration, t_start, sink = ud[EXC_P], ud[EXC_P + 1], ud[EXC_P + 2], ud[EXC_P + 3]
+        tau = (t - t_start) / duration
+        if tau <= 0.0:
+            return 0.0, -sink
+        if tau >= 1.0:
+            return 0.0, -sink + 0.5 * peak * duration
+        a = peak * (1.0 - abs(2.0 * tau - 1.0))
+        if tau <= 0.5:
+            return a, -sink + peak * duration * tau * tau
+        return a, -sink + peak * duration * (0.5 - (1.0 - tau) * (1.0 - tau))
+    if kind == EXC_TABLE:
+        n = int(ud[EXC_P + 1])
+        table = carray(_as_f64_ptr(np.int64(ud[EXC_P])), (2 * n,))
+        x = (t - ud[EXC_P + 2]) / ud[EXC_P + 3]
+        if x <= 0.0:
+            return 0.0, table[1]
+        i = int(x)
+        if i >= n - 1:
+            return 0.0, table[2 * n - 1]
+        w = x - i
+        return (
+            (1.0 - w) * table[2 * i] + w * table[2 * i + 2],
+            (1.0 - w) * table[2 * i + 1] + w * table[2 * i + 3],
+        )
     return 0.0, 0.0
 
 
@@ -177,7 +234,146 @@ def _current_for_force(ud, force, v, th):
 
 
 @njit(cache=True, error_model="numpy")
-def control_step(t, qpos, qvel, ctrl, qfrc_applied, xfrc_applied, ud):
+def _mrea_yield_for_force(ud, force, v, th):
+    """MREA yield force [N] for a desired force: ``F = Cp v + Fy tanh(v / v_eps)``.
+
+    Semi-active limits: no force against the velocity (Fy = 0), never below
+    the viscous floor Cp v (Fy >= 0), never above the on-state yield.
+    """
+    if force * v <= 0.0 or th == 0.0:
+        return 0.0
+    fy = (abs(force) - ud[MREA_CP] * abs(v)) / abs(th)
+    return min(max(fy, 0.0), ud[I_MAX])
+
+
+@njit(cache=True, error_model="numpy")
+def _crash_load(ud, kind, stroke, rate, a_floor, v_floor_down):
+    """Desired stroking load [N] (>= 0) of a crash law; for CONSTANT_YIELD the yield.
+
+    ``stroke`` is the compression [m], ``rate`` its rate [m/s] (> 0 stroking),
+    ``a_floor`` the floor's upward acceleration [m/s^2] (its deceleration) and
+    ``v_floor_down`` its downward speed [m/s].
+    """
+    p = CTL_P
+    if kind == CTL_PASSIVE:
+        return 0.0
+    if kind == CTL_CONSTANT_YIELD or kind == CTL_VLEA:
+        return ud[p]
+    if kind == CTL_VPEA:
+        if stroke <= ud[p + 3]:
+            return ud[p]
+        if stroke < ud[p + 4]:
+            return ud[p + 1]
+        return ud[p + 2]
+    if kind == CTL_CLA:
+        speed = max(rate, ud[p + 2])
+        return min(ud[p] * speed * speed, ud[p + 1])
+    if kind == CTL_STROKE_TARGET:
+        load = _stroke_target_load(ud[p], ud[p + 1], stroke, rate, a_floor, v_floor_down)
+        return min(load, ud[p + 2])
+    return 0.0
+
+
+@njit(cache=True, error_model="numpy")
+def _relative_overshoot(decel, u, a_f, v_f):
+    """Largest further stroke if the occupied seat decelerates at ``decel`` from now.
+
+    The floor's deceleration is predicted to fall linearly from ``a_f`` to zero
+    while it loses its remaining speed ``v_f`` (the falling half of a pulse;
+    duration ``tau_r = 2 v_f / a_f``).  ``u`` is the stroking rate.  Closed
+    form: relative rate ``u + (a_f - D) t - a_f t^2 / (2 tau_r)`` until
+    ``tau_r``, then ``u_r - D (t - tau_r)``.
+    """
+    if a_f <= 0.0 or v_f <= 0.0:
+        return u * u / (2.0 * decel) if u > 0.0 else 0.0
+    tau_r = 2.0 * v_f / a_f
+    qa = -a_f / (2.0 * tau_r)
+    qb = a_f - decel
+    root = (-qb - math.sqrt(qb * qb - 4.0 * qa * u)) / (2.0 * qa)
+    if root <= tau_r:
+        return u * root + 0.5 * qb * root * root + qa * root * root * root / 3.0
+    x_r = u * tau_r + 0.5 * qb * tau_r * tau_r + qa * tau_r * tau_r * tau_r / 3.0
+    u_r = u + qb * tau_r + qa * tau_r * tau_r
+    return x_r + (u_r * u_r / (2.0 * decel) if u_r > 0.0 else 0.0)
+
+
+@njit(cache=True, error_model="numpy")
+def _stroke_target_load(mass, target, stroke, rate, a_floor, v_floor_down):
+    """Smallest constant deceleration that ends the relative motion at ``target`` stroke.
+
+    ``D`` is found by bisection on the predicted further stroke
+    (:func:`_relative_overshoot`, decreasing in ``D``); the load is ``M D``.
+    Zero when even no load would stop the motion in time.
+    """
+    remaining = target - stroke
+    u = max(rate, 0.0)
+    a_f = max(a_floor, 0.0)
+    v_f = max(v_floor_down, 0.0)
+    if remaining <= 0.0:
+        remaining = 1e-9
+    lo, hi = 0.0, 2e4  # [m/s^2], ~2000 g
+    if _relative_overshoot(1e-9, u, a_f, v_f) <= remaining:
+        return 0.0
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        if _relative_overshoot(mid, u, a_f, v_f) > remaining:
+            lo = mid
+        else:
+            hi = mid
+    return mass * hi
+
+
+@njit(cache=True, error_model="numpy")
+def _biodynamic_forces(ud, qvel, qpos, qfrc_applied):
+    """Eqs. 1.5-1.14 between seat (piston dof) and pelvis, torso, viscera, head.
+
+    All bodies ride vertical slides in the floor frame; forces go to
+    ``qfrc_applied``.  Returns the lumbar load: the compression force of the
+    pelvis-upper torso element (K3, C3).  Eq. 1.13 is read with its branches
+    swapped (seat-physics.md 5): the polynomial below 0.04 m of compression,
+    77,044 N/m beyond.
+    """
+    i1 = int(ud[PISTON_DOF])
+    i2, i3, i4, i5 = (
+        int(ud[BIO_DOF]),
+        int(ud[BIO_DOF + 1]),
+        int(ud[BIO_DOF + 2]),
+        int(ud[BIO_DOF + 3]),
+    )
+    j1 = int(ud[PISTON_QPOS])
+    z1 = qpos[j1]
+    z2, z3, z4, z5 = qpos[i2], qpos[i3], qpos[i4], qpos[i5]
+    w1, w2, w3, w4, w5 = qvel[i1], qvel[i2], qvel[i3], qvel[i4], qvel[i5]
+    m2, m3, m4, m5 = ud[BIO_M], ud[BIO_M + 1], ud[BIO_M + 2], ud[BIO_M + 3]
+    # seat - pelvis: tissue K2 (nonlinear) in series with the cushion K2c
+    d12 = z2 - z1
+    k2 = ud[BIO_K2_COEF] * d12 * d12
+    c2 = 2.0 * ud[BIO_ZETA] * math.sqrt(m2 * k2)
+    k2t = k2 * ud[BIO_K2C] / (k2 + ud[BIO_K2C]) if k2 > 0.0 else 0.0
+    c2t = c2 * ud[BIO_C2C] / (c2 + ud[BIO_C2C]) if c2 > 0.0 else 0.0
+    f12 = k2t * d12 + c2t * (w2 - w1)  # on the seat (+), on the pelvis (-)
+    # pelvis - upper torso: the lumbar element
+    d3 = z2 - z3
+    if d3 < ud[BIO_K3_LIMIT]:
+        k3 = ud[BIO_K3] + ud[BIO_K3 + 1] * d3 + ud[BIO_K3 + 2] * d3 * d3
+    else:
+        k3 = ud[BIO_K3_BEYOND]
+    c3 = 2.0 * ud[BIO_ZETA + 1] * math.sqrt(m3 * k3)
+    f23 = k3 * (z3 - z2) + c3 * (w3 - w2)  # on the pelvis (+), on the torso (-)
+    # torso - viscera and torso - head
+    k4, k5 = ud[BIO_K4], ud[BIO_K5]
+    f34 = k4 * (z3 - z4) + 2.0 * ud[BIO_ZETA + 2] * math.sqrt(m4 * k4) * (w3 - w4)  # on viscera (+)
+    f35 = k5 * (z5 - z3) + 2.0 * ud[BIO_ZETA + 3] * math.sqrt(m5 * k5) * (w5 - w3)  # on torso (+)
+    qfrc_applied[i1] += f12
+    qfrc_applied[i2] += -f12 + f23
+    qfrc_applied[i3] += -f23 - f34 + f35
+    qfrc_applied[i4] += f34
+    qfrc_applied[i5] += -f35
+    return -f23
+
+
+@njit(cache=True, error_model="numpy")
+def control_step(t, qpos, qvel, ctrl, qfrc_applied, xfrc_applied, ud, qfrc_constraint):
     """One call of the control callback on the arrays of one ``mjData``."""
     nbody = int(ud[NBODY])
     a0, v0 = _floor_motion(ud, t)
@@ -194,6 +390,8 @@ def control_step(t, qpos, qvel, ctrl, qfrc_applied, xfrc_applied, ud):
     # 3. control law -> desired force or current
     v = qvel[int(ud[PISTON_DOF])]
     v_seat = qvel[int(ud[SEAT_DOF])] + v0
+    if ud[SEAT_DOF2] >= 0.0:
+        v_seat += qvel[int(ud[SEAT_DOF2])]
     kind = int(ud[CTL_KIND])
     desired = math.nan
     current = 0.0
@@ -203,13 +401,42 @@ def control_step(t, qpos, qvel, ctrl, qfrc_applied, xfrc_applied, ud):
         desired = ud[CTL_P] * v_seat if v_seat * v >= 0.0 else 0.0
     elif kind == CTL_GROUNDHOOK:
         desired = -ud[CTL_P] * v0 if -v0 * v >= 0.0 else 0.0
+    elif kind >= CTL_PASSIVE:
+        sign = ud[STROKE_SIGN]
+        stroke = sign * qpos[int(ud[PISTON_QPOS])]
+        load = _crash_load(ud, kind, stroke, sign * v, a0, -v0)
+        if kind == CTL_CONSTANT_YIELD:
+            current = min(max(load, 0.0), ud[I_MAX])
+        else:
+            desired = load if v >= 0.0 else -load  # resisting: the sign of v
     th = math.tanh(v / ud[V_EPS])
+    mrea = int(ud[DMP_KIND]) == DMP_MREA
     if desired == desired:  # a force law: lag, then invert the damper model
         filt = ud[S_FILT] + ud[LAG_A] * (desired - ud[S_FILT])
         ud[S_FILT] = filt
-        current = _current_for_force(ud, filt, v, th)
+        if mrea:
+            current = _mrea_yield_for_force(ud, filt, v, th)
+        else:
+            current = _current_for_force(ud, filt, v, th)
         desired = filt
-    force = _damper_force(ud, current, v, th)
+    if mrea:
+        force = ud[MREA_CP] * v + current * th
+    else:
+        force = _damper_force(ud, current, v, th)
+
+    # crash: end stop at the available stroke (Eq. 1.15), biodynamic occupant
+    stop = 0.0
+    if ud[STOP_Z] > 0.0:
+        stroke = ud[STROKE_SIGN] * qpos[int(ud[PISTON_QPOS])]
+        over = stroke - ud[STOP_Z]
+        if over > 0.0:
+            stop = ud[STOP_K1] * over + ud[STOP_K3] * over * over * over
+            qfrc_applied[int(ud[PISTON_DOF])] -= ud[STROKE_SIGN] * stop
+    lumbar = 0.0
+    if ud[BIO] > 0.0:
+        lumbar = _biodynamic_forces(ud, qvel, qpos, qfrc_applied)
+    ud[S_LUMBAR] = lumbar
+    ud[S_STOP] = stop
 
     # 4. Coulomb friction of the seat
     fdof = int(ud[FRIC_DOF])
@@ -217,11 +444,18 @@ def control_step(t, qpos, qvel, ctrl, qfrc_applied, xfrc_applied, ud):
     if ud[FRIC_F] > 0.0:
         friction = ud[FRIC_F] * math.tanh(qvel[fdof] / ud[FRIC_W])
 
-    if not (math.isfinite(force) and math.isfinite(friction) and math.isfinite(a0)):
+    if not (
+        math.isfinite(force)
+        and math.isfinite(friction)
+        and math.isfinite(a0)
+        and math.isfinite(lumbar)
+        and math.isfinite(stop)
+    ):
         ud[ERR] = ERR_NONFINITE
         force = 0.0
         friction = 0.0
-    ctrl[int(ud[DAMPER_ACT])] = -force
+    if ud[DAMPER_ACT] >= 0.0:
+        ctrl[int(ud[DAMPER_ACT])] = -force
     qfrc_applied[fdof] -= friction
 
     # floor velocity of integrated excitations: trapezoid to the next step
@@ -243,6 +477,9 @@ def control_step(t, qpos, qvel, ctrl, qfrc_applied, xfrc_applied, ud):
             log[row + 3] = desired
             log[row + 4] = current
             log[row + 5] = force
+            log[row + 6] = lumbar
+            log[row + 7] = stop
+            log[row + 8] = qfrc_constraint[int(ud[LOGGED_DOF])]
             ud[LOG_N] = n + 1
 
 
@@ -259,7 +496,15 @@ def _as_f64_ptr(typingctx, address):
 
 # --- mjData field offsets ----------------------------------------------------
 
-_POINTER_FIELDS = ("qpos", "qvel", "ctrl", "qfrc_applied", "xfrc_applied", "userdata")
+_POINTER_FIELDS = (
+    "qpos",
+    "qvel",
+    "ctrl",
+    "qfrc_applied",
+    "xfrc_applied",
+    "userdata",
+    "qfrc_constraint",
+)
 
 
 @dataclass(frozen=True)
@@ -273,6 +518,7 @@ class DataLayout:
     qfrc_applied: int
     xfrc_applied: int
     userdata: int
+    qfrc_constraint: int
 
 
 def _words(address: int, nwords: int) -> np.ndarray:
@@ -303,16 +549,27 @@ def discover_layout() -> DataLayout:
     model = mujoco.MjModel.from_xml_string(_PROBE_XML)
     data = mujoco.MjData(model)
     base = data._address
-    limit = 1 << 17  # words; mjData's header (solver statistics) is ~100k words
     sentinel = 1234.56789012345
     data.time = sentinel
     pattern = np.frombuffer(np.float64(sentinel).tobytes(), dtype=np.uint64)[0]
-    words = _words(base, limit)
-    hits = np.flatnonzero(words == pattern)
-    if hits.size != 1:
-        raise CallbackError(f"cannot locate mjData.time ({hits.size} candidates)")
-    time_word = int(hits[0])
-    window = words[time_word : time_word + 64]
+    # scan forward in small chunks and stop at the first hit: reading past the
+    # end of the struct could touch unmapped memory
+    chunk, limit = 1024, 1 << 17  # words; mjData's header (solver statistics) is ~20k words
+    time_word = -1
+    for start in range(0, limit, chunk):
+        hits = np.flatnonzero(_words(base + 8 * start, chunk) == pattern)
+        if hits.size:
+            time_word = start + int(hits[0])
+            break
+    if time_word < 0:
+        raise CallbackError("cannot locate mjData.time in this MuJoCo build")
+    data.time = 0.25  # the sentinel must not be found twice
+    if _words(base + 8 * time_word, 1)[0] == pattern:
+        raise CallbackError("cannot locate mjData.time in this MuJoCo build")
+    # the array pointers follow time in the struct (mjdata.h, ~180 words in 4.0):
+    # qfrc_constraint is the 100th word after time, so 128 words suffice and
+    # stay inside the struct
+    window = _words(base + 8 * time_word, 128)
     offsets = {}
     for name in _POINTER_FIELDS:
         address = getattr(data, name).ctypes.data
@@ -331,7 +588,7 @@ def check_layout(layout: DataLayout, model: mujoco.MjModel, data: mujoco.MjData)
     for name in _POINTER_FIELDS:
         array = getattr(data, name)
         if array.size == 0:
-            raise CallbackError(f"model has an empty mjData.{name}; the kernel needs it")
+            continue  # an empty array aliases the next field; the kernel never touches it
         stored = int(_words(base + getattr(layout, name), 1)[0])
         if stored != array.ctypes.data:
             raise CallbackError(f"mjData.{name} offset check failed for this model")
@@ -373,7 +630,8 @@ def _build_cfunc() -> None:
         lay.xfrc_applied // 8,
         lay.userdata // 8,
     )
-    nwords = w_ud + 1
+    w_qfc = lay.qfrc_constraint // 8
+    nwords = max(w_ud, w_qfc) + 1
 
     @cfunc(types.void(types.voidptr, types.voidptr), error_model="numpy")
     def _mjcb_control(m_ptr, d_ptr):
@@ -393,6 +651,7 @@ def _build_cfunc() -> None:
             carray(_as_f64_ptr(words[w_qfrc]), (nv,)),
             carray(_as_f64_ptr(words[w_xfrc]), (6 * nbody,)),
             ud,
+            carray(_as_f64_ptr(words[w_qfc]), (nv,)),
         )
 
     pointer_type = ctypes.CFUNCTYPE(None, ctypes.c_void_p, ctypes.c_void_p)
@@ -412,7 +671,11 @@ class KernelPorts:
         seat_dof: dof whose velocity, plus the floor's, is the seat's absolute
             vertical velocity (skyhook).
         damper_actuator: actuator the damper force is written to (gear +1 on
-            the piston joint: it receives ``-F``).
+            the piston joint: it receives ``-F``); -1 for a seat without one.
+        seat_dof2: a second dof added to the seat's vertical velocity (the
+            FLEA in series with the suspension); -1 for none.
+        stroke_sign: stroke (compression) = stroke_sign * qpos[piston]; -1 for
+            a seat that strokes down its z slide.
         friction_dof: dof that carries the seat's Coulomb friction.
     """
 
@@ -421,6 +684,9 @@ class KernelPorts:
     seat_dof: int
     damper_actuator: int
     friction_dof: int
+    seat_dof2: int = -1
+    stroke_sign: float = 1.0
+    logged_dof: int = -1
 
 
 def encode(
@@ -432,8 +698,13 @@ def encode(
     damper: MRDamper,
     friction_n: float = 0.0,
     friction_width: float = 1e-3,
+    extra: dict[int, float] | None = None,
 ) -> None:
-    """Write one run's parameters and initial state into ``data.userdata``."""
+    """Write one run's parameters and initial state into ``data.userdata``.
+
+    ``extra`` holds model-specific entries (end stop, biodynamic occupant)
+    by userdata index, as the plant builder provides them.
+    """
     ud = data.userdata
     need = userdata_size(model.nbody, model.nv)
     if ud.size < need:
@@ -453,10 +724,15 @@ def encode(
     if len(p) > CTL_NPARAM:
         raise CallbackError(f"controller has {len(p)} parameters; the kernel holds {CTL_NPARAM}")
     ud[CTL_P : CTL_P + len(p)] = p
-    n = damper.n_dampers
-    ud[FY3 : FY0 + 1] = [n * c for c in damper.fy_coeffs]
-    ud[CP3 : CP0 + 1] = [n * c for c in damper.cp_coeffs]
-    ud[V_EPS], ud[I_MAX] = damper.v_eps, damper.current_max
+    if isinstance(damper, MREA):
+        ud[DMP_KIND] = DMP_MREA
+        ud[MREA_CP] = damper.cp
+        ud[V_EPS], ud[I_MAX] = damper.v_eps, min(damper.fy_max_n, 1e30)
+    else:
+        n = damper.n_dampers
+        ud[FY3 : FY0 + 1] = [n * c for c in damper.fy_coeffs]
+        ud[CP3 : CP0 + 1] = [n * c for c in damper.cp_coeffs]
+        ud[V_EPS], ud[I_MAX] = damper.v_eps, damper.current_max
     ud[LAG_A] = lag_coefficient(damper.tau_s, model.opt.timestep)
     ud[FRIC_F], ud[FRIC_W] = friction_n, friction_width
     ud[PISTON_QPOS], ud[PISTON_DOF] = ports.piston_qpos, ports.piston_dof
@@ -465,6 +741,11 @@ def encode(
         ports.damper_actuator,
         ports.friction_dof,
     )
+    ud[SEAT_DOF2] = ports.seat_dof2
+    ud[STROKE_SIGN] = ports.stroke_sign
+    ud[LOGGED_DOF] = ports.logged_dof if ports.logged_dof >= 0 else ports.piston_dof
+    for index, value in (extra or {}).items():
+        ud[index] = value
     ud[S_VFLOOR] = excitation.initial_velocity() if excitation.kind != EXC_NONE else 0.0
     ud[FLOOR_MODE] = floor_mode(model)
     if ud[FLOOR_MODE] == FLOOR_DOF:
@@ -569,11 +850,15 @@ class ReferenceCallback:
         data.qfrc_applied[:] = 0.0
         p = self.ports
         v = data.qvel[p.piston_dof]
+        sign = p.stroke_sign
         inputs = ControlInputs(
             time=t,
-            stroke=data.qpos[p.piston_qpos],
+            stroke=sign * data.qpos[p.piston_qpos],
             v_rel=v,
-            v_seat=data.qvel[p.seat_dof] + v0,
+            stroke_rate=sign * v,
+            v_seat=data.qvel[p.seat_dof]
+            + v0
+            + (data.qvel[p.seat_dof2] if p.seat_dof2 >= 0 else 0.0),
             v_floor=v0,
             a_floor=a0,
         )
@@ -589,7 +874,8 @@ class ReferenceCallback:
             friction = self.friction_n * math.tanh(data.qvel[p.friction_dof] / self.friction_width)
         if not (math.isfinite(force) and math.isfinite(friction)):
             raise FloatingPointError(f"non-finite damper force {force} at t = {t} s")
-        data.ctrl[p.damper_actuator] = -force
+        if p.damper_actuator >= 0:
+            data.ctrl[p.damper_actuator] = -force
         data.qfrc_applied[p.friction_dof] -= friction
         if self.excitation.kind == EXC_LOG_SWEEP:
             self._v_floor = v0 + 0.5 * dt * (a0 + float(self.excitation.acceleration(t + dt)))
@@ -598,5 +884,15 @@ class ReferenceCallback:
         if self.log is not None:
             if n >= self.log.shape[0]:
                 raise CallbackError(ERROR_MESSAGES[ERR_LOG_FULL])
-            self.log[n] = (t, a0, v0, desired, current, force)
+            self.log[n] = (
+                t,
+                a0,
+                v0,
+                desired,
+                current,
+                force,
+                0.0,
+                0.0,
+                data.qfrc_constraint[p.piston_dof],
+            )
             ud[LOG_N] = n + 1

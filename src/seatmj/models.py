@@ -81,6 +81,7 @@ class Plant:
     supported_mass_kg: float
     stiffness_n_per_m: float
     qpos0: np.ndarray = field(repr=False)
+    userdata_extra: dict = field(default_factory=dict, repr=False)
 
     def channel_index(self, channel: Channel) -> int:
         sensor = self.model.sensor(channel.sensor)

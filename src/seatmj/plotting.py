@@ -58,3 +58,42 @@ def plot_curves(frequency_hz, curves: dict[str, np.ndarray], ax=None, title: str
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize="small")
     return ax
+
+
+def plot_crash(result, axes=None):
+    """Stroke, forces and accelerations of a crash drop against time (3 stacked axes)."""
+    import matplotlib.pyplot as plt
+
+    from .units import G
+
+    s = result.series
+    if axes is None:
+        fig, axes = plt.subplots(3, 1, figsize=(7, 7.5), sharex=True)
+    else:
+        fig = axes[0].figure
+    t = 1e3 * s["time_s"]
+    axes[0].plot(t, 1e3 * s["stroke_m"], label="stroke")
+    if "spring_cap_travel_m" in s:
+        axes[0].plot(t, 1e3 * s["spring_cap_travel_m"], label="spring-cap travel")
+    avail = result.summary.get("available_stroke_m")
+    if avail:
+        axes[0].axhline(1e3 * avail, color="0.5", ls="--", lw=0.8, label="available")
+    axes[0].set_ylabel("stroke [mm]")
+    axes[1].plot(t, 1e-3 * s["damper_force_n"], label="stroking force")
+    axes[1].plot(t, 1e-3 * s["desired_force_n"], ls="--", label="desired")
+    if np.any(s["lumbar_load_n"]):
+        axes[1].plot(t, 1e-3 * s["lumbar_load_n"], label="lumbar load")
+    axes[1].set_ylabel("force [kN]")
+    axes[2].plot(t, s["floor_accel_m_s2"] / G, label="floor")
+    axes[2].plot(t, s["seat_accel_m_s2"] / G, label="seat", lw=0.8)
+    axes[2].set_ylabel("acceleration [g]")
+    axes[2].set_xlabel("time [ms]")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize="small")
+    axes[0].set_title(
+        f"{result.config.get('seat')} seat, {result.config.get('control')}, "
+        f"{result.config.get('occupant')}: peak {result.summary['peak_load_factor_g']:.1f} g",
+        fontsize=9,
+    )
+    return fig

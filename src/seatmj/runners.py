@@ -7,7 +7,7 @@ result object.  Nothing here prints or plots.
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 
 from .controllers import (
     VIBRATION_CONTROLLERS,
@@ -22,10 +22,11 @@ from .errors import ParameterError
 from .models import Plant, SdofSeat
 from .occupants import get_occupant
 from .progress import Progress
+from .sh60 import CALIBRATED, VARIANTS, SeatParameters, SH60Seat
 from .sweep import SweepResult, SweepSettings, run_sweep
 from .units import G
 
-SEATS = ("sdof",)
+SEATS = ("sdof", *VARIANTS)
 
 
 @dataclass(frozen=True)
@@ -35,7 +36,8 @@ class SweepJob:
     Attributes:
         seat: seat model name (see ``SEATS``).
         occupant: occupant preset, or None with ``mass_kg``.
-        mass_kg: explicit supported mass [kg].
+        mass_kg: explicit mass [kg]: the supported mass of the SDOF seat, the
+            occupant (dead weight on the pan) of a multibody seat.
         control: control law name (``VIBRATION_CONTROLLERS``); None: field off.
         current_a: current of the constant-current law [A].
         zeta: off-state viscous damping ratio replacing the damper's [-].
@@ -44,6 +46,7 @@ class SweepJob:
         amplitude_g: floor acceleration amplitude [g].
         frequencies_hz: drive frequencies [Hz].
         timestep_s: integration step [s]; None: the model's.
+        seat_params: multibody seat parameters; None: the calibrated set.
     """
 
     seat: str = "sdof"
@@ -57,6 +60,7 @@ class SweepJob:
     amplitude_g: float = 0.2
     frequencies_hz: tuple[float, ...] = ()
     timestep_s: float | None = None
+    seat_params: SeatParameters | None = None
 
     def __post_init__(self) -> None:
         if self.seat not in SEATS:
@@ -85,6 +89,10 @@ class SweepJob:
             raise ParameterError(f"timestep must be positive, got {self.timestep_s} s")
         if self.cushion and self.seat == "sdof":
             raise ParameterError("the SDOF seat has no cushion; use a multibody seat")
+        if self.seat == "unmodified" and self.control not in (None, "off"):
+            raise ParameterError("the unmodified seat has no MR damper: it takes no --control")
+        if self.seat != "sdof" and (self.zeta is not None or self.friction_n is not None):
+            raise ParameterError("--zeta and --friction are SDOF design-study options")
 
     @property
     def control_name(self) -> str:
@@ -92,6 +100,18 @@ class SweepJob:
 
 
 def build_plant(job: SweepJob) -> Plant:
+    if job.seat in VARIANTS:
+        params = job.seat_params or CALIBRATED
+        if job.timestep_s is not None:
+            params = replace(params, timestep_s=job.timestep_s)
+        seat = SH60Seat(
+            job.seat,
+            occupant=job.occupant,
+            occupant_mass_kg=job.mass_kg,
+            cushion=job.cushion,
+            params=params,
+        )
+        return seat.build()
     kwargs = {} if job.timestep_s is None else {"timestep_s": job.timestep_s}
     if job.mass_kg is not None:
         return SdofSeat(mass_kg=job.mass_kg, **kwargs).build()
@@ -136,6 +156,10 @@ def run_sweep_job(
     controller = build_controller(job.control_name, plant, job.current_a)
     damper, friction = build_damper(job, plant)
     config = asdict(job)
+    if job.seat_params is not None:
+        config["seat_params"] = {
+            k: v for k, v in config["seat_params"].items() if k != "provenance"
+        }
     config["control"] = job.control_name
     config["supported_mass_kg"] = plant.supported_mass_kg
     config["controller"] = {"name": controller.name, "params": list(controller.params())}
@@ -152,6 +176,13 @@ def run_sweep_job(
         config=config,
         progress=Progress(f"sweep {job.seat}", enabled=progress),
     )
+
+
+def run_modes(job: SweepJob, fmax_hz: float = 60.0):
+    """Modes of the job's seat about its static equilibrium, lowest first."""
+    from .modes import modal_analysis
+
+    return modal_analysis(build_plant(job), fmax_hz=fmax_hz)
 
 
 def sweep_summary(result: SweepResult) -> str:

@@ -105,11 +105,18 @@ class Simulation:
             self.damper,
             self.friction_n,
             FRICTION_WIDTH_M_PER_S,
+            plant.userdata_extra,
         )
+        self.data.time = float(getattr(self.excitation, "t0", 0.0))
         if fast:
             self.callback = kernel.compiled_callback()
             self._reference = None
         else:
+            if plant.userdata_extra:
+                raise ParameterError(
+                    "the plain-Python reference covers the vibration seats; crash models are "
+                    "checked against an independent scipy integration (tests/test_crash.py)"
+                )
             self._reference = kernel.ReferenceCallback(
                 self.data,
                 plant.ports,

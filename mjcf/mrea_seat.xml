@@ -1,0 +1,70 @@
+<!--
+  MREA crash seat with the lumped biodynamic occupant (dissertation Eqs. 1.5-1.15,
+  Table 1.1): seat M1, pelvis M2, upper torso M3, viscera M4, head M5, each on its
+  own vertical slide in the floor frame.  The MREA (motor "mrea", force written by
+  the control callback) and the end stop act on the seat; the nonlinear tissue,
+  cushion and spine elements between the bodies are applied by the callback
+  (seatmj.kernel._biodynamic_forces).  The equations carry no gravity and start
+  from all z = 0 with every body at the sink rate: so does this model.
+  Masses: Table 1.1 (~90th percentile male); seatmj rescales M2-M5 by body mass.
+-->
+<mujoco model="mrea_seat">
+  <compiler angle="radian" autolimits="true"/>
+  <!-- 20 us: MREA yield forces reach ~10 kN on the 11.5 kg seat; with the 0.01 m/s
+       yield smoothing, F dt / (M w) stays below 0.2 (no chatter) -->
+  <option timestep="2e-5" integrator="implicitfast" gravity="0 0 0"/>
+
+  <default>
+    <default class="vertical">
+      <joint type="slide" axis="0 0 1"/>
+    </default>
+    <default class="visual">
+      <geom contype="0" conaffinity="0" group="1"/>
+    </default>
+  </default>
+
+  <worldbody>
+    <light name="key_light" pos="0.8 -1.2 2.0" dir="-0.4 0.6 -1"/>
+    <geom name="floor" class="visual" type="box" size="0.3 0.3 0.01" pos="0 0 -0.01" rgba="0.45 0.45 0.48 1"/>
+    <site name="floor_imu" pos="0.2 0 0" size="0.01"/>
+    <body name="seat" pos="0 0 0.45">
+      <joint name="mrea_stroke" class="vertical"/>
+      <inertial pos="0 0 0" mass="11.5" diaginertia="0.3 0.3 0.3"/>
+      <geom name="seat_bucket" class="visual" type="box" size="0.22 0.22 0.03" rgba="0.25 0.3 0.4 1"/>
+      <site name="seat_imu" pos="0 0 0.03" size="0.01"/>
+    </body>
+    <body name="pelvis" pos="0 0 0.55">
+      <joint name="pelvis_z" class="vertical"/>
+      <inertial pos="0 0 0" mass="29.0" diaginertia="0.3 0.3 0.3"/>
+      <geom name="pelvis" class="visual" type="ellipsoid" size="0.17 0.18 0.08" rgba="0.75 0.6 0.45 1"/>
+    </body>
+    <body name="upper_torso" pos="0 0 0.85">
+      <joint name="torso_z" class="vertical"/>
+      <inertial pos="0 0 0" mass="21.8" diaginertia="0.5 0.5 0.3"/>
+      <geom name="upper_torso" class="visual" type="box" size="0.1 0.18 0.18" rgba="0.75 0.6 0.45 1"/>
+    </body>
+    <body name="viscera" pos="0.14 0 0.8">
+      <joint name="viscera_z" class="vertical"/>
+      <inertial pos="0 0 0" mass="6.8" diaginertia="0.05 0.05 0.05"/>
+      <geom name="viscera" class="visual" type="ellipsoid" size="0.05 0.12 0.1" rgba="0.8 0.45 0.45 1"/>
+    </body>
+    <body name="head" pos="0 0 1.18">
+      <joint name="head_z" class="vertical"/>
+      <inertial pos="0 0 0" mass="5.5" diaginertia="0.03 0.03 0.03"/>
+      <geom name="head" class="visual" type="sphere" size="0.1" rgba="0.75 0.6 0.45 1"/>
+    </body>
+  </worldbody>
+
+  <actuator>
+    <!-- the seat's MREAs together: ctrl = their force on the seat [N] -->
+    <motor name="mrea" joint="mrea_stroke" gear="1" ctrllimited="false"/>
+  </actuator>
+
+  <sensor>
+    <framelinacc name="seat_acc" objtype="site" objname="seat_imu"/>
+    <framelinacc name="floor_acc" objtype="site" objname="floor_imu"/>
+    <jointpos name="mrea_stroke_pos" joint="mrea_stroke"/>
+    <jointvel name="mrea_stroke_vel" joint="mrea_stroke"/>
+    <actuatorfrc name="mrea_force" actuator="mrea"/>
+  </sensor>
+</mujoco>

@@ -1,0 +1,46 @@
+<!--
+  Shared <default> classes and options of the SH-60 seat models.
+  Values are seatmj's calibrated parameter set (seatmj/sh60.py, SeatParameters);
+  tests/test_sh60.py checks that these files and that set agree.
+-->
+<mujoco>
+  <compiler angle="radian" autolimits="true"/>
+  <!-- 0.1 ms: at 0.2 ms the stiff roller contacts sustain a numerical limit
+       cycle at rest (seatmj measured); the FLEA friction needs solreffriction >= 2 dt -->
+  <option timestep="1e-4" integrator="implicitfast"/>
+  <visual>
+    <global offwidth="1280" offheight="960"/>
+  </visual>
+
+  <default>
+    <default class="visual">
+      <geom contype="0" conaffinity="0" group="1"/>
+    </default>
+    <default class="column">
+      <!-- the rollers' running surface; stiff contact so the rollers' mounting
+           springs, not contact softness, set the rocking (mujoco-notes.md) -->
+      <geom type="box" contype="0" conaffinity="1" condim="1" solref="0.0005 1"
+            solimp="0.99 0.999 0.0002" rgba="0.55 0.55 0.6 1"/>
+    </default>
+    <default class="roller">
+      <!-- roller on its own sprung mount, normal to the column face (x); the mount
+           bottoms after 4 mm (estimate), which only crash loads reach -->
+      <!-- mount: 149 kN/m, 635 N s/m (calibrated: rocking near 6 Hz, peak heights) -->
+      <joint type="slide" axis="1 0 0" stiffness="149000" damping="635" range="-0.004 0.004"
+             solreflimit="0.0004 1" solimplimit="0.99 0.999 0.0002"/>
+      <geom type="sphere" size="0.02" contype="1" conaffinity="0" condim="1"
+            solref="0.0005 1" solimp="0.99 0.999 0.0002" rgba="0.15 0.15 0.15 1"/>
+    </default>
+    <default class="flea">
+      <!-- inversion-tube FLEA: rigid below its stroking load, constant force above.
+           Stiff friction regularisation (mujoco-notes.md "FLEA"): plateau at the set
+           force, creep ~8 um/s at rest. frictionloss = 14.5 g x 80.0 kg -->
+      <joint type="slide" axis="0 0 1" frictionloss="11380" solreffriction="0.0004 1"
+             solimpfriction="0.9999 0.9999 0.001 0.5 2" range="-0.292 0.001"
+             solreflimit="0.0004 1" solimplimit="0.99 0.999 0.0002"/>
+    </default>
+    <default class="imu">
+      <site type="box" size="0.012 0.012 0.006" rgba="0.9 0.1 0.1 1" group="2"/>
+    </default>
+  </default>
+</mujoco>

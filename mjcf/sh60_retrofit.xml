@@ -1,0 +1,36 @@
+<!--
+  SH-60 crew seat with the MR retrofit (seat-physics.md 1):
+      column -- [MR damper || coil spring] -- spring cap -- FLEA -- seat
+  The spring caps of both columns and the crossbeam joining them are one body
+  on the suspension slide.  The cap's travel ends against the column tops (the
+  handover stop): the joint's lower limit.  qpos = 0 is the unloaded spring.
+-->
+<mujoco model="sh60_retrofit">
+  <include file="sh60_defaults.xml"/>
+  <worldbody>
+    <light name="key_light" pos="0.8 -1.2 2.0" dir="-0.4 0.6 -1"/>
+    <include file="sh60_columns.xml"/>
+    <body name="spring_cap">
+      <!-- 70 N/mm for the seat, both columns (seat-physics.md 1).  Stop at
+           -33.7 mm: the 50th male's seat (80.0 kg) bottoms the caps at
+           M (g + 2 g) / K, a 2 g floor input (quasi-static) -->
+      <joint name="suspension_stroke" type="slide" axis="0 0 1" stiffness="70000"
+             range="-0.03363 0.065" solreflimit="0.0004 1" solimplimit="0.99 0.999 0.0002"/>
+      <!-- caps + crossbeam: 1.0 kg (estimate) -->
+      <inertial pos="0 0 1.06" mass="1.0" diaginertia="0.012 0.001 0.012"/>
+      <geom name="crossbeam" class="visual" type="box" size="0.03 0.21 0.012" pos="0 0 1.08" rgba="0.8 0.45 0.1 1"/>
+      <geom name="spring_cap_left" class="visual" type="cylinder" size="0.035 0.01" pos="0 0.18 1.06" rgba="0.8 0.45 0.1 1"/>
+      <geom name="spring_cap_right" class="visual" type="cylinder" size="0.035 0.01" pos="0 -0.18 1.06" rgba="0.8 0.45 0.1 1"/>
+      <include file="sh60_seat.xml"/>
+    </body>
+  </worldbody>
+  <actuator>
+    <!-- the two MR dampers together; ctrl = damper force on the cap [N] -->
+    <motor name="mr_damper" joint="suspension_stroke" gear="1" ctrllimited="false"/>
+  </actuator>
+  <include file="sh60_sensors.xml"/>
+  <sensor>
+    <jointpos name="suspension_stroke_pos" joint="suspension_stroke"/>
+    <actuatorfrc name="damper_force" actuator="mr_damper"/>
+  </sensor>
+</mujoco>

@@ -1,0 +1,89 @@
+<!--
+  The stroking seat of the SH-60 crew seat, shared by every variant: the seat
+  frame (carriage + seat back) riding the columns on eight sprung rollers, the
+  seat pan on its flexure, and the lumped occupant.  Its parent is whatever the
+  FLEA connects it to: the columns (unmodified) or the spring cap (retrofit).
+
+  Frame: x forward, z up; the carriage centre (the rollers' pitch centre) is on
+  the column line 0.75 m above the floor, 0.35 m above the seat pan: the seat
+  back carries the rollers, the pan hangs below them.  Roller geometry: column half-depth 25 mm + roller radius 20 mm
+  + clearance 1.59 mm per side (calibrated; the "large clearances" of
+  seat-physics.md 1).
+-->
+<mujoco>
+  <body name="seat_frame" pos="0 0 0.75">
+    <joint name="flea_stroke" class="flea"/>
+    <joint name="seat_x" type="slide" axis="1 0 0"/>
+    <joint name="seat_pitch" type="hinge" axis="0 1 0"/>
+    <!-- carriage + seat back: 5.48 kg of the 11.5 kg stroking seat (estimate) -->
+    <inertial pos="0.07 0 0" mass="5.48" diaginertia="0.30 0.26 0.10"/>
+    <geom name="carriage" class="visual" type="box" size="0.02 0.22 0.17" pos="0.065 0 0" rgba="0.25 0.3 0.4 1"/>
+    <geom name="seat_back" class="visual" type="box" size="0.015 0.22 0.34" pos="0.07 0 0.0" rgba="0.25 0.3 0.4 1"/>
+    <site name="seat_top_imu" class="imu" pos="0.09 0 0.33"/>
+
+    <!-- rollers: upper (z +0.15) and lower (z -0.15), front and rear of each column -->
+    <body name="roller_left_upper_front" pos="0.04659 0.18 0.15">
+      <joint name="roller_left_upper_front" class="roller"/>
+      <inertial pos="0 0 0" mass="0.25" diaginertia="4e-5 4e-5 4e-5"/>
+      <geom name="roller_left_upper_front" class="roller"/>
+    </body>
+    <body name="roller_left_upper_rear" pos="-0.04659 0.18 0.15">
+      <joint name="roller_left_upper_rear" class="roller"/>
+      <inertial pos="0 0 0" mass="0.25" diaginertia="4e-5 4e-5 4e-5"/>
+      <geom name="roller_left_upper_rear" class="roller"/>
+    </body>
+    <body name="roller_left_lower_front" pos="0.04659 0.18 -0.15">
+      <joint name="roller_left_lower_front" class="roller"/>
+      <inertial pos="0 0 0" mass="0.25" diaginertia="4e-5 4e-5 4e-5"/>
+      <geom name="roller_left_lower_front" class="roller"/>
+    </body>
+    <body name="roller_left_lower_rear" pos="-0.04659 0.18 -0.15">
+      <joint name="roller_left_lower_rear" class="roller"/>
+      <inertial pos="0 0 0" mass="0.25" diaginertia="4e-5 4e-5 4e-5"/>
+      <geom name="roller_left_lower_rear" class="roller"/>
+    </body>
+    <body name="roller_right_upper_front" pos="0.04659 -0.18 0.15">
+      <joint name="roller_right_upper_front" class="roller"/>
+      <inertial pos="0 0 0" mass="0.25" diaginertia="4e-5 4e-5 4e-5"/>
+      <geom name="roller_right_upper_front" class="roller"/>
+    </body>
+    <body name="roller_right_upper_rear" pos="-0.04659 -0.18 0.15">
+      <joint name="roller_right_upper_rear" class="roller"/>
+      <inertial pos="0 0 0" mass="0.25" diaginertia="4e-5 4e-5 4e-5"/>
+      <geom name="roller_right_upper_rear" class="roller"/>
+    </body>
+    <body name="roller_right_lower_front" pos="0.04659 -0.18 -0.15">
+      <joint name="roller_right_lower_front" class="roller"/>
+      <inertial pos="0 0 0" mass="0.25" diaginertia="4e-5 4e-5 4e-5"/>
+      <geom name="roller_right_lower_front" class="roller"/>
+    </body>
+    <body name="roller_right_lower_rear" pos="-0.04659 -0.18 -0.15">
+      <joint name="roller_right_lower_rear" class="roller"/>
+      <inertial pos="0 0 0" mass="0.25" diaginertia="4e-5 4e-5 4e-5"/>
+      <geom name="roller_right_lower_rear" class="roller"/>
+    </body>
+
+    <!-- seat pan on its flexure at the bottom of the seat back, 0.08 m forward of
+         the columns: it bends down away from the seat back (second rocking mode) -->
+    <body name="seat_pan" pos="0.08 0 -0.35">
+      <!-- the pan's structure stops the flexure at +-0.15 rad (estimate; crash loads only) -->
+      <joint name="pan_flexure" type="hinge" axis="0 1 0" stiffness="15400" damping="20.5" springref="-0.004047"
+             range="-0.15 0.15" solreflimit="0.0004 1" solimplimit="0.99 0.999 0.0002"/>
+      <!-- 4.02 kg: 11.5 kg stroking seat - 5.48 kg frame - 8 x 0.25 kg rollers -->
+      <inertial pos="0.2 0 0" mass="4.02" diaginertia="0.02 0.06 0.07"/>
+      <geom name="pan" class="visual" type="box" size="0.22 0.22 0.012" pos="0.22 0 0" rgba="0.3 0.35 0.45 1"/>
+      <!-- accelerometers: rear at the pan's rear quarter point (0.11 of 0.44 m),
+           front at the front lip -->
+      <site name="rear_pan_imu" class="imu" pos="0.11 0 0.015"/>
+      <site name="front_pan_imu" class="imu" pos="0.40 0 0.015"/>
+      <!-- lumped occupant (test-stand dead weight), CG offset d = 0.161 m forward of
+           the columns (calibrated), 0.10 m above the pan; 68.5 kg = 50th male
+           (seat-physics.md 6).  Flexure: 15.4 kN m/rad and 20.5 N m s/rad
+           (calibrated); springref levels the pan under the 50th male's 62.3 N m -->
+      <body name="occupant" pos="0.081 0 0.10">
+        <inertial pos="0 0 0" mass="68.5" diaginertia="1.2 1.3 1.1"/>
+        <geom name="occupant" class="visual" type="box" size="0.17 0.18 0.09" rgba="0.75 0.6 0.45 1"/>
+      </body>
+    </body>
+  </body>
+</mujoco>
