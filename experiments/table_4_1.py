@@ -52,15 +52,11 @@ def main() -> int:
     for key, res in results.items():
         for channel, label in CHANNELS.items():
             fig, ax = plt.subplots(figsize=(6.5, 4.2))
-            curves = {name: s.transmissibility[channel] for name, s in res.sweeps.items()}
             freq = res.sweeps["skyhook"].frequency_hz
-            unmod = res.sweeps["unmodified"]
-            curves_aligned = {}
-            for name, values in curves.items():
-                sweep = res.sweeps[name]
-                curves_aligned[name] = [sweep.at(channel, f) for f in freq]
-            del curves, unmod
-            plot_curves(freq, curves_aligned, ax=ax, title=f"{key}: {label}")
+            curves = {
+                name: [sweep.at(channel, f) for f in freq] for name, sweep in res.sweeps.items()
+            }
+            plot_curves(freq, curves, ax=ax, title=f"{key}: {label}")
             ax.axvline(res.rocking_mode_hz, color="0.5", ls="--", lw=0.8)
             save_figure(fig, out / f"{key}_{channel}.png")
             plt.close(fig)
