@@ -386,14 +386,18 @@ class StrokeTarget(CrashLaw):
             def stroke_at(t):
                 return u * t + (a_f - decel) * t * t / 2.0 - a_f * t**3 / (6.0 * tau_r)
 
-            if rate_at(tau_r) <= 0.0:
-                t_stop = brentq(rate_at, 0.0, tau_r) if u > 0 else 0.0
+            # the rate is a downward parabola starting at u >= 0: its positive root
+            qa, qb = -a_f / (2.0 * tau_r), a_f - decel
+            t_stop = (-qb - math.sqrt(qb * qb - 4.0 * qa * u)) / (2.0 * qa)
+            if t_stop <= tau_r:
                 return stroke_at(t_stop)
             u_r = rate_at(tau_r)
             return stroke_at(tau_r) + u_r * u_r / (2.0 * decel)
 
         if overshoot(1e-9) <= remaining:
             return 0.0
+        if overshoot(2e4) > remaining:  # beyond ~2000 g: the kernel's bracket top
+            return min(self.mass_kg * 2e4, self.cap)
         decel = brentq(lambda d: overshoot(d) - remaining, 1e-9, 2e4, xtol=1e-10, rtol=1e-12)
         return min(self.mass_kg * decel, self.cap)
 

@@ -1,0 +1,460 @@
+"""Crash drops: pulses, the MREA seat with the biodynamic occupant, crash laws, handover.
+
+The biodynamic reference below is written from seat-physics.md 5 (Eqs.
+1.5-1.15, Table 1.1) in absolute coordinates with the floor's own motion
+z0(t), independently of seatmj's floor-frame kernel, and integrated by scipy
+at tight tolerances.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from seatmj.controllers import Cla, ConstantYield, Passive, StrokeTarget, Vlea, Vpea
+from seatmj.crash import (
+    PULSES,
+    MreaSeat,
+    crash_pulse,
+    injury_risk,
+    pulse_from_csv,
+    run_crash,
+    sh60_crash_plant,
+)
+from seatmj.damper import MREA
+from seatmj.errors import ParameterError
+from seatmj.excitation import TabulatedPulse, TriangularPulse
+from seatmj.units import G
+
+# --- pulses -----------------------------------------------------------------
+
+
+def test_preset_pulses_match_seat_physics():
+    severe = crash_pulse("severe")
+    assert severe.duration == pytest.approx(0.051, abs=0.0005)  # "51 g, 51 ms"
+    assert crash_pulse("medium").sink_rate == pytest.approx(30 * 0.3048)
+    assert crash_pulse("minor").peak == pytest.approx(20 * G)
+    for name in PULSES:
+        p = crash_pulse(name)
+        t = np.linspace(0, p.duration, 20001)
+        dv = np.trapezoid(p.acceleration(t), t)
+        assert dv == pytest.approx(p.sink_rate, rel=1e-6)  # delta-v = peak * T / 2
+        assert p.velocity(p.duration) == pytest.approx(0.0, abs=1e-12)
+        np.testing.assert_allclose(
+            np.gradient(p.velocity(t), t)[1:-1], p.acceleration(t)[1:-1], atol=2e-3 * p.peak
+        )
+
+
+def test_pulse_csv_round_trip(tmp_path):
+    t = np.linspace(0, 0.051, 53)  # odd count: the apex is a sample
+    triangle = 51.0 * (1 - np.abs(2 * t / 0.051 - 1))
+    path = tmp_path / "pulse.csv"
+    path.write_text(
+        "time_s,accel_g\n" + "\n".join(f"{x},{y}" for x, y in zip(t, triangle, strict=True))
+    )
+    p = pulse_from_csv(path, 2e-5)
+    assert p.sink_rate == pytest.approx(51 * G * 0.051 / 2, rel=1e-3)
+    assert isinstance(p, TabulatedPulse)
+    assert p.peak == pytest.approx(51.0 * G)
+    ref = crash_pulse("severe")
+    tt = np.linspace(0, 0.051, 101)
+    np.testing.assert_allclose(
+        p.acceleration(tt), 51 * G * (1 - np.abs(2 * tt / 0.051 - 1)), atol=1e-6 * ref.peak
+    )
+
+
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ("t,a\n0,1\n1,2\n", "header"),
+        ("time_s,accel_g\n0,1\n", "at least two"),
+        ("time_s,accel_g\n0,1\n0.01,x\n", "not two numbers"),
+        ("time_s,accel_g\n0,1\n0,2\n", "increase"),
+        ("time_s,accel_g\n0,-1\n0.01,-2\n", "positive"),
+    ],
+)
+def test_malformed_pulse_files(tmp_path, text, message):
+    path = tmp_path / "bad.csv"
+    path.write_text(text)
+    with pytest.raises(ParameterError, match=message):
+        pulse_from_csv(path, 1e-4)
+
+
+def test_bad_pulse_parameters():
+    with pytest.raises(ParameterError, match="sink rate"):
+        TriangularPulse(-1.0, 100.0)
+    with pytest.raises(ParameterError, match="peak"):
+        TriangularPulse(5.0, 0.0)
+    with pytest.raises(ParameterError, match="unknown pulse"):
+        crash_pulse("catastrophic")
+
+
+# --- the independent biodynamic reference -----------------------------------
+
+
+def biodynamic_reference(body_mass, pulse, law, mrea, stroke_m=0.292):
+    """Eqs. 1.5-1.15 with Table 1.1 and the occupant scaling rule, integrated by scipy."""
+    s = body_mass / 88.9
+    m = np.array([11.5, 29.0 * s, 21.8 * s + 11.0, 6.8 * s, 5.5 * s + 2.25])
+    k2c, c2c, k4, k5 = 37.7e3, 159.0, 2.84e3, 202.3e3
+    z2, z3, z4, z5 = 0.25, 0.11, 0.5, 0.1
+    v0 = pulse.sink_rate
+    T = pulse.duration
+    peak = pulse.peak
+    tau = mrea.tau_s
+
+    def floor(t):
+        tt = min(max(t / T, 0.0), 1.0)
+        a = peak * (1 - abs(2 * tt - 1)) if 0 < t < T else 0.0
+        v = -v0 + (peak * T * tt**2 if tt <= 0.5 else peak * T * (0.5 - (1 - tt) ** 2))
+        return a, v
+
+    def rhs(t, y):
+        z, w, f_filt = y[:5], y[5:10], y[10]
+        a0, v_floor = floor(t)
+        z0 = y[11]
+        d1 = z[0] - z0
+        v_rel = w[0] - v_floor
+        x, u = -d1, -v_rel  # compression and its rate
+        desired = law.load(x, u, a0, -v_floor)
+        df = (desired - f_filt) / tau if tau > 0 else 0.0
+        f_use = f_filt if tau > 0 else desired
+        th = math.tanh(v_rel / mrea.v_eps)
+        if law.name == "constant-yield":
+            fy = law.yield_n
+        elif th != 0.0 and f_use > 0 and u != 0:
+            fy = min(max((f_use - mrea.cp * abs(v_rel)) / abs(th), 0.0), mrea.fy_max_n)
+        else:
+            fy = 0.0
+        f_mr = mrea.cp * v_rel + fy * th  # resists the relative velocity
+        over = abs(d1) - stroke_m
+        f_st = 0.0 if over < 0 else (8.0e4 * over + 3.4e8 * over**3) * math.copysign(1, d1)
+        e12 = z[1] - z[0]
+        k2 = 8.1075e7 * e12**2
+        c2 = 2 * z2 * math.sqrt(m[1] * k2)
+        k2t = k2 * k2c / (k2 + k2c) if k2 > 0 else 0.0
+        c2t = c2 * c2c / (c2 + c2c) if c2 > 0 else 0.0
+        d3 = z[1] - z[2]
+        k3 = 3.78e6 + 1.09e7 * d3 - 2.69e7 * d3**2 if d3 < 0.04 else 77044.0
+        c3 = 2 * z3 * math.sqrt(m[2] * k3)
+        c4 = 2 * z4 * math.sqrt(m[3] * k4)
+        c5 = 2 * z5 * math.sqrt(m[4] * k5)
+        f12 = k2t * e12 + c2t * (w[1] - w[0])
+        f23 = k3 * (z[2] - z[1]) + c3 * (w[2] - w[1])
+        f34 = k4 * (z[2] - z[3]) + c4 * (w[2] - w[3])
+        f35 = k5 * (z[4] - z[2]) + c5 * (w[4] - w[2])
+        acc = (
+            np.array(
+                [
+                    f12 - f_mr - f_st,
+                    -f12 + f23,
+                    -f23 - f34 + f35,
+                    f34,
+                    -f35,
+                ]
+            )
+            / m
+        )
+        lumbar = -f23
+        return np.concatenate([w, acc, [df], [v_floor]]), lumbar, x
+
+    def f(t, y):
+        return rhs(t, y)[0]
+
+    y0 = np.concatenate([np.zeros(5), np.full(5, -v0), [0.0], [0.0]])
+    t_end = T + 0.15
+    sol = solve_ivp(
+        f, (0, t_end), y0, method="LSODA", rtol=1e-8, atol=1e-10, max_step=2e-5, dense_output=True
+    )
+    assert sol.success
+    ts = np.arange(0, t_end, 1e-5)
+    lumbar, stroke = [], []
+    for t in ts:
+        _, lum, x = rhs(t, sol.sol(t))
+        lumbar.append(lum)
+        stroke.append(x)
+    return max(lumbar), max(stroke)
+
+
+def _laws(seat):
+    m = seat.seat_mass_kg
+    return {
+        "passive": Passive(),
+        "constant-yield": ConstantYield(5900.0),
+        "vlea": Vlea.for_mass(m),
+        "vpea": Vpea.for_mass(m),
+        "cla": Cla.for_mass(m, 20.0),
+        "stroke-target": StrokeTarget(m, 0.98 * seat.stroke_m),
+    }
+
+
+@pytest.mark.parametrize(
+    "law", ["passive", "constant-yield", "vlea", "vpea", "cla", "stroke-target"]
+)
+@pytest.mark.parametrize(
+    "case",
+    [("50m", "severe", 0.0), ("95m", "medium", 0.01)],
+    ids=["50m_severe", "95m_medium_tau10"],
+)
+def test_mujoco_matches_scipy_biodynamic(law, case):
+    """Peak lumbar load within 1 %, stroke within 1 mm of the scipy integration."""
+    occupant, pulse_name, tau = case
+    seat = MreaSeat(occupant)
+    controller = _laws(seat)[law]
+    mrea = MREA(tau_s=tau)
+    pulse = crash_pulse(pulse_name)
+    sim = run_crash(seat.build(), pulse, controller, mrea).summary
+    from seatmj.occupants import get_occupant
+
+    lumbar_ref, stroke_ref = biodynamic_reference(
+        get_occupant(occupant).body_mass_kg, pulse, controller, mrea
+    )
+    assert sim["peak_lumbar_load_n"] == pytest.approx(lumbar_ref, rel=0.01)
+    assert sim["stroke_used_m"] == pytest.approx(stroke_ref, abs=1e-3)
+
+
+# --- crash laws -------------------------------------------------------------
+
+
+@pytest.mark.parametrize("occupant", ["5f", "50m", "95m"])
+def test_vlea_holds_14_5_g_and_does_not_bottom(occupant):
+    """Eq. 3.1: the stroking force is 14.5 g x M (2 %) wherever Cp v is below it."""
+    seat = MreaSeat(occupant)
+    mrea = MREA()
+    law = Vlea.for_mass(seat.seat_mass_kg)
+    r = run_crash(seat.build(), crash_pulse("severe"), law, mrea)
+    s = r.series
+    stroking = s["stroke_rate_m_s"] > 0.2
+    below = stroking & (mrea.cp * s["stroke_rate_m_s"] < 0.98 * law.load_n)
+    assert below.sum() > 100
+    np.testing.assert_allclose(s["damper_force_n"][below], law.load_n, rtol=0.02)
+    assert not r.summary["bottomed_out"]
+    # where the viscous floor is above the load, the force is the floor: Cp v
+    above = stroking & (mrea.cp * s["stroke_rate_m_s"] > 1.02 * law.load_n)
+    np.testing.assert_allclose(
+        s["damper_force_n"][above], mrea.cp * s["stroke_rate_m_s"][above], rtol=0.02
+    )
+
+
+def test_compiled_crash_laws_equal_the_python_laws():
+    """kernel._crash_load and each law's readable load() agree over random states."""
+    from seatmj import kernel
+
+    seat = MreaSeat("50m")
+    rng = np.random.default_rng(7)
+    for law in _laws(seat).values():
+        ud = np.zeros(kernel.HEADER_SIZE)
+        p = law.params()
+        ud[kernel.CTL_P : kernel.CTL_P + len(p)] = p
+        for _ in range(200):
+            x, u = rng.uniform(0, 0.3), rng.uniform(-1, 8)
+            a, vf = rng.uniform(0, 500), rng.uniform(0, 13)
+            fast = kernel._crash_load(ud, law.kind, x, u, a, vf)
+            assert fast == pytest.approx(law.load(x, u, a, vf), rel=1e-7, abs=1e-6), law.name
+
+
+def test_energy_balance_lumped_mrea():
+    """In the floor frame the damper and stop absorb exactly the work of the deceleration field.
+
+    W_absorbed = integral(F u dt) = integral(M a0 u dt) (the seat starts and
+    ends at rest relative to the floor; no gravity in Eqs. 1.5-1.15): 1 %.
+    """
+    seat = MreaSeat("50m", occupant_model="lumped")
+    r = run_crash(seat.build(), crash_pulse("medium"), Vlea.for_mass(seat.seat_mass_kg), MREA())
+    s = r.series
+    t, u = s["time_s"], s["stroke_rate_m_s"]
+    absorbed = np.trapezoid((s["damper_force_n"] + s["stop_force_n"]) * u, t)
+    delivered = np.trapezoid(seat.seat_mass_kg * s["floor_accel_m_s2"] * u, t)
+    assert absorbed == pytest.approx(delivered, rel=0.01)
+    assert abs(u[-1]) < 0.02
+
+
+def test_timestep_convergence_of_lumbar_load():
+    seat = MreaSeat("50m")
+    law = Vlea.for_mass(seat.seat_mass_kg)
+    coarse = run_crash(seat.build(), crash_pulse("severe"), law, MREA()).summary
+    fine_seat = MreaSeat("50m", timestep_s=0.5 * seat.timestep_s)
+    fine = run_crash(fine_seat.build(), crash_pulse("severe"), law, MREA()).summary
+    assert fine["peak_lumbar_load_n"] == pytest.approx(coarse["peak_lumbar_load_n"], rel=0.01)
+
+
+def test_published_vlea_lumbar_loads_are_not_reproduced():
+    """Known and reported: the equations as given give ~10.1 kN for the 95th male
+    (published 7,570 N); see experiments/README.md.  This pins the model's value."""
+    seat = MreaSeat("95m")
+    r = run_crash(seat.build(), crash_pulse("severe"), Vlea.for_mass(seat.seat_mass_kg), MREA())
+    assert r.summary["peak_lumbar_load_n"] == pytest.approx(10.1e3, rel=0.03)
+
+
+def test_injury_risk_anchors():
+    assert injury_risk(14.5) == pytest.approx(0.20)
+    assert injury_risk(10.0) == 0.0 and injury_risk(5.0) == 0.0
+
+
+# --- the SH-60 seats under crash --------------------------------------------
+
+
+def test_spring_cap_bottoms_at_2g_quasi_static():
+    """A slowly rising floor acceleration: the handover stop is reached at 2 g (10 %)."""
+    plant = sh60_crash_plant("retrofit", "50m")
+    t = np.array([0.0, 3.0])
+    ramp = TabulatedPulse(t, np.array([0.0, 4.0 * G]), plant.model.opt.timestep)
+    from seatmj.controllers import FieldOff
+    from seatmj.damper import MRDamper
+
+    r = run_crash(plant, ramp, FieldOff(), MRDamper(), settle_s=0.0, max_extra_s=0.0)
+    assert r.summary["handover_floor_accel_g"] == pytest.approx(2.0, rel=0.10)
+
+
+def test_unmodified_seat_strokes_at_the_flea_load():
+    """Below bottoming the FLEA strokes at its set load: 14.5 g of 80.0 kg (1 %)."""
+    from seatmj.controllers import FieldOff
+    from seatmj.damper import MRDamper
+
+    plant = sh60_crash_plant("unmodified", "50m")
+    r = run_crash(plant, crash_pulse("minor"), FieldOff(), MRDamper())
+    s = r.series
+    stroking = s["stroke_rate_m_s"] > 0.05
+    load = plant.model.dof_frictionloss[plant.model.joint("flea_stroke").dofadr[0]]
+    assert load == pytest.approx(14.5 * G * 80.0, rel=1e-6)
+    np.testing.assert_allclose(np.abs(s["damper_force_n"][stroking]), load, rtol=0.01)
+    assert not r.summary["bottomed_out"]
+
+
+def test_crash_cli_writes_the_contract(tmp_path):
+    import json
+
+    from seatmj import cli
+
+    out = tmp_path / "drop"
+    assert (
+        cli.main(
+            [
+                "crash",
+                "--seat",
+                "mrea",
+                "--control",
+                "vlea",
+                "--occupant",
+                "95m",
+                "--pulse",
+                "severe",
+                "--out",
+                str(out),
+                "--quiet",
+            ]
+        )
+        == 0
+    )
+    payload = json.loads((out / "crash.json").read_text())
+    for key in (
+        "stroke_used_m",
+        "available_stroke_m",
+        "bottomed_out",
+        "peak_load_factor_g",
+        "peak_seat_accel_g",
+        "peak_lumbar_load_n",
+        "peak_damper_force_n",
+        "peak_tracking_error",
+        "rms_tracking_error",
+        "handover_time_s",
+        "handover_floor_accel_g",
+        "injury_risk",
+        "stats",
+        "config",
+    ):
+        assert key in payload, key
+    assert payload["stats"]["steps"] > 0 and payload["stats"]["model_file"].endswith(
+        "mrea_seat.xml"
+    )
+    header = (out / "crash.csv").read_text().splitlines()[0].split(",")
+    assert {"time_s", "floor_accel_m_s2", "stroke_m", "lumbar_load_n", "desired_force_n"} <= set(
+        header
+    )
+    assert (out / "crash.png").stat().st_size > 1000
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["--seat", "glider"], "unknown seat"),
+        (["--control", "magic"], "unknown crash control"),
+        (["--occupant", "99m"], "unknown occupant"),
+        (["--sink-rate", "-3", "--peak-g", "5"], "sink rate must be positive"),
+        (["--sink-rate", "3", "--peak-g", "0"], "peak must be positive"),
+        (["--stroke-m", "0"], "stroke must be positive"),
+        (["--pulse", "huge"], "unknown pulse"),
+        (["--pulse-file", "/no/such.csv"], "not found"),
+        (["--seat", "unmodified", "--control", "vlea"], "no controllable damper"),
+    ],
+)
+def test_crash_bad_input(args, message, tmp_path):
+    import subprocess
+    import sys
+
+    proc = subprocess.run(
+        [sys.executable, "-m", "seatmj", "crash", *args, "--out", str(tmp_path / "o")],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert proc.returncode == 2
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and message in lines[0], proc.stderr
+    assert not (tmp_path / "o" / "crash.json").exists()
+
+
+PAIRS = [(o, p) for o in ("5f", "50m", "95m") for p in ("severe", "medium", "minor")]
+
+
+def _open_stroke(seat, pulse):
+    """Stroke physically open to a law: the lesser of the available stroke and the
+    stroke of the same seat with the MREA unpowered (viscous floor only)."""
+    passive = run_crash(seat.build(), pulse, Passive(), MREA()).summary["stroke_used_m"]
+    return min(seat.stroke_m, passive)
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="known shortfall: the stroke-target law's floor predictor (linearly falling "
+    "deceleration) and its rigid-seat model bottom out on the severe pulse with the soft "
+    "cushion; see the closing note and experiments/README.md",
+)
+def test_stroke_target_uses_the_open_stroke_without_bottoming():
+    for occupant, pulse_name in PAIRS:
+        seat = MreaSeat(occupant)
+        pulse = crash_pulse(pulse_name)
+        law = StrokeTarget(seat.seat_mass_kg, 0.98 * seat.stroke_m)
+        r = run_crash(seat.build(), pulse, law, MREA()).summary
+        vlea = run_crash(seat.build(), pulse, Vlea.for_mass(seat.seat_mass_kg), MREA()).summary
+        assert not r["bottomed_out"], (occupant, pulse_name)
+        assert r["stroke_used_m"] >= 0.95 * _open_stroke(seat, pulse), (occupant, pulse_name)
+        assert r["peak_load_factor_g"] <= 1.02 * vlea["peak_load_factor_g"], (occupant, pulse_name)
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="known and physical: before the caps bottom, the seat gains relative speed on "
+    "the soft spring (33.6 mm of travel), so the retrofit's FLEA strokes more than the "
+    "unmodified seat's (minor pulse, 50th male: 83 vs 27 mm); see experiments/README.md",
+)
+def test_retrofit_strokes_like_the_unmodified_seat():
+    from seatmj.controllers import FieldOff
+    from seatmj.damper import MRDamper
+
+    for occupant, pulse_name in PAIRS:
+        runs = {
+            v: run_crash(
+                sh60_crash_plant(v, occupant), crash_pulse(pulse_name), FieldOff(), MRDamper()
+            ).summary
+            for v in ("unmodified", "retrofit")
+        }
+        u, r = runs["unmodified"], runs["retrofit"]
+        assert r["stroke_used_m"] == pytest.approx(u["stroke_used_m"], rel=0.05), (
+            occupant,
+            pulse_name,
+        )
+        assert r["peak_load_factor_g"] == pytest.approx(u["peak_load_factor_g"], rel=0.05)
