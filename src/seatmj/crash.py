@@ -95,6 +95,8 @@ class BiodynamicOccupant:
     """
 
     body_mass_kg: float = TABLE_1_1_BODY_MASS_KG
+    torso_equipment_kg: float = TORSO_EQUIPMENT_KG
+    helmet_kg: float = HELMET_KG
     k2c: float = 37.7e3  # cushion [N/m]
     c2c: float = 159.0  # cushion [N s/m]
     k4: float = 2.84e3  # torso-viscera [N/m]
@@ -112,7 +114,7 @@ class BiodynamicOccupant:
     @property
     def masses(self) -> tuple[float, float, float, float]:
         s = self.body_mass_kg / TABLE_1_1_BODY_MASS_KG
-        return (29.0 * s, 21.8 * s + TORSO_EQUIPMENT_KG, 6.8 * s, 5.5 * s + HELMET_KG)
+        return (29.0 * s, 21.8 * s + self.torso_equipment_kg, 6.8 * s, 5.5 * s + self.helmet_kg)
 
     def userdata(self, dofs: tuple[int, int, int, int]) -> dict[int, float]:
         ud = {kernel.BIO: 1.0}
@@ -159,12 +161,15 @@ class MreaSeat:
         occupant_model: ``biodynamic`` (five masses) or ``lumped`` (one rigid mass).
         stroke_m: available stroke [m] (end stop position).
         timestep_s: integration step [s].
+        equipment: carry the 11 kg torso equipment and 2.25 kg helmet
+            (seat-physics.md 5); False gives Table 1.1's bare body masses.
     """
 
     occupant: str = "50m"
     occupant_model: str = "biodynamic"
     stroke_m: float = AVAILABLE_STROKE_M
     timestep_s: float = 2e-5
+    equipment: bool = True
 
     def __post_init__(self) -> None:
         get_occupant(self.occupant)
@@ -179,7 +184,9 @@ class MreaSeat:
 
     @property
     def body(self) -> BiodynamicOccupant:
-        return BiodynamicOccupant(get_occupant(self.occupant).body_mass_kg)
+        if self.equipment:
+            return BiodynamicOccupant(get_occupant(self.occupant).body_mass_kg)
+        return BiodynamicOccupant(get_occupant(self.occupant).body_mass_kg, 0.0, 0.0)
 
     @property
     def seat_mass_kg(self) -> float:

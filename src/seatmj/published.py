@@ -37,3 +37,11 @@ TABLE_4_1_CALIBRATION = {
     "1p_vertical": -0.08,
     "skyhook_4p_attenuation": 0.77,
 }
+
+# --- Crash (Chapter 3, seat-physics.md 7) ---
+VLEA_PEAK_LUMBAR_N = {"95m": 7570.0, "50m": 6405.0, "5f": 4137.0}
+"""VLEA, no lag, severe pulse, 292 mm: peak lumbar loads."""
+LUMBAR_LIMIT_N = {"95m": 11271.0, "50m": 7161.0, "5f": 5698.0}
+CONSTANT_YIELD_95M_SEVERE = {"stroke_m": 0.290, "peak_force_n": 13.3e3, "peak_lumbar_n": 6.7e3}
+VPEA_STROKE_SAVING_M = 0.025
+"""VPEA uses about 25 mm less stroke than VLEA for nearly the same lumbar loads."""

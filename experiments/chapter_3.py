@@ -1,0 +1,176 @@
+"""Chapter 3: the MREA seat with the biodynamic occupant under the crash laws.
+
+Cases: passive viscous and constant yield (5.9 kN + 2.5 N s/mm, 95th male,
+severe); VLEA and VPEA for the three occupants at tau 0, 10 and 20 ms; CLA
+for the 50th male at the three crash levels at tau 0, 10, 20 ms; CLA mixed
+(95th minor, 50th medium, 5th severe); the stroke-targeting law for all nine
+occupant x level pairs.  Writes ``chapter_3.json`` keyed
+``<control>_<occupant>_<pulse>_tau<ms>`` and the figures into ``--out``; prints
+the published values beside seatmj's.
+
+    python experiments/chapter_3.py --out out/chapter_3
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from concurrent.futures import ThreadPoolExecutor
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+from _common import parser
+
+from seatmj import kernel, published
+from seatmj.crash import MreaSeat, build_crash_controller, crash_pulse, run_crash, tune_cla_gain
+from seatmj.damper import MREA
+from seatmj.io import prepare_output_dir, save_figure, write_json
+from seatmj.progress import Progress
+
+OCCUPANTS = ("5f", "50m", "95m")
+PULSES = ("severe", "medium", "minor")
+TAUS_MS = (0, 10, 20)
+
+
+def cases(cla_z: float) -> list[tuple[str, str, str, int]]:
+    out = [("passive", "95m", "severe", 0), ("constant-yield", "95m", "severe", 0)]
+    out += [(law, o, "severe", t) for law in ("vlea", "vpea") for o in OCCUPANTS for t in TAUS_MS]
+    out += [("cla", "50m", p, t) for p in PULSES for t in TAUS_MS]
+    out += [("cla", o, p, 0) for o, p in (("95m", "minor"), ("5f", "severe"))]
+    out += [("stroke-target", o, p, 0) for o in OCCUPANTS for p in PULSES]
+    return out
+
+
+def investigate_vlea_lumbar() -> dict[str, float]:
+    """Readings that might reconcile the published VLEA lumbar loads (95th male: 7,570 N)."""
+    from scipy.signal import butter, sosfiltfilt
+
+    from seatmj.controllers import Vlea
+    from seatmj.units import G
+
+    def drop(seat):
+        return run_crash(
+            seat.build(), crash_pulse("severe"), Vlea.for_mass(seat.seat_mass_kg), MREA()
+        )
+
+    seat = MreaSeat("95m")
+    base = drop(seat)
+    s = base.series
+    fs = 1.0 / seat.timestep_s
+    # SAE J211 CFC 600: 4-pole phaseless Butterworth, -3 dB near 1000 Hz
+    sos = butter(2, 1000.0, fs=fs, output="sos")
+    filtered = sosfiltfilt(sos, s["lumbar_load_n"])
+    upper = sum(seat.body.masses[1:])
+    out = {
+        "as given (K3 + C3 element force)": float(s["lumbar_load_n"].max()),
+        "CFC 600 filtered": float(filtered.max()),
+        "quasi-static bound: upper body x 14.5 g": upper * 14.5 * G,
+        "published": published.VLEA_PEAK_LUMBAR_N["95m"],
+    }
+    # without the 11 kg torso equipment and the helmet (Table 1.1's masses alone)
+    for occupant in ("95m", "50m", "5f"):
+        bare = drop(MreaSeat(occupant, equipment=False))
+        out[f"{occupant}: without torso equipment and helmet"] = float(
+            bare.series["lumbar_load_n"].max()
+        )
+        out[f"{occupant}: published"] = published.VLEA_PEAK_LUMBAR_N[occupant]
+    return out
+
+
+def main() -> int:
+    args = parser(__doc__.splitlines()[0], "chapter_3").parse_args()
+    out = prepare_output_dir(args.out, "chapter_3.json")
+    kernel.compiled_callback()
+    t0 = time.perf_counter()
+    # one CLA gain: Z tuned so the 50th male uses 95 % of the stroke on the severe pulse
+    cla_z = tune_cla_gain(MreaSeat("50m"), MREA())
+    todo = cases(cla_z)
+    progress = Progress("chapter 3", enabled=not args.quiet)
+
+    def run(case):
+        law, occupant, pulse, tau = case
+        seat = MreaSeat(occupant)
+        controller = build_crash_controller(law, seat.seat_mass_kg, seat.stroke_m, cla_z)
+        return case, run_crash(seat.build(), crash_pulse(pulse), controller, MREA(tau_s=tau * 1e-3))
+
+    results = {}
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        for k, (case, res) in enumerate(pool.map(run, todo)):
+            results[case] = res
+            progress(k + 1, len(todo))
+    elapsed = time.perf_counter() - t0
+
+    def key(case):
+        law, occupant, pulse, tau = case
+        return f"{law}_{occupant}_{pulse}_tau{tau}"
+
+    print(f"CLA gain Z = {cla_z:.2f} 1/m (tuned: 50th male, severe, 95 % stroke)")
+    print(
+        f"{'case':34s} {'stroke mm':>9s} {'bottom':>6s} {'load g':>7s} {'lumbar N':>9s} {'published':>22s}"
+    )
+    for case, res in results.items():
+        s = res.summary
+        law, occupant, pulse, tau = case
+        pub = ""
+        if law == "vlea" and pulse == "severe" and tau == 0:
+            pub = f"lumbar {published.VLEA_PEAK_LUMBAR_N[occupant]:.0f} N"
+        if law == "constant-yield":
+            c = published.CONSTANT_YIELD_95M_SEVERE
+            pub = f"{1e3 * c['stroke_m']:.0f} mm, lumbar {c['peak_lumbar_n']:.0f} N"
+        if law == "cla":
+            pub = "full stroke"
+        print(
+            f"{key(case):34s} {1e3 * s['stroke_used_m']:9.1f} {s['bottomed_out']!s:>6s} "
+            f"{s['peak_load_factor_g']:7.2f} {s['peak_lumbar_load_n']:9.0f} {pub:>22s}"
+        )
+    print(f"\n{len(results)} drops in {elapsed:.1f} s (2 threads)")
+
+    # figures: time responses and load-stroke profiles of the severe-pulse laws
+    for law in ("vlea", "vpea", "cla", "stroke-target", "constant-yield"):
+        fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+        for case, res in results.items():
+            if case[0] != law or (case[2] not in ("severe",) and law != "cla"):
+                continue
+            s = res.series
+            label = key(case)
+            axes[0].plot(1e3 * s["time_s"], 1e-3 * s["lumbar_load_n"], label=label)
+            axes[1].plot(
+                1e3 * s["stroke_m"], 1e-3 * (s["damper_force_n"] + s["stop_force_n"]), label=label
+            )
+        axes[0].set_xlabel("time [ms]")
+        axes[0].set_ylabel("lumbar load [kN]")
+        axes[1].set_xlabel("stroke [mm]")
+        axes[1].set_ylabel("stroking force [kN]")
+        for ax in axes:
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize="x-small")
+        fig.suptitle(f"MREA seat, {law}")
+        save_figure(fig, out / f"{law}.png")
+        plt.close(fig)
+
+    investigation = investigate_vlea_lumbar()
+    print("\nWhy the VLEA lumbar loads differ from the published ones (95th male, severe):")
+    for name, value in investigation.items():
+        print(f"  {name:52s} {value:8.0f} N")
+
+    write_json(
+        out / "chapter_3.json",
+        {
+            "cla_z": cla_z,
+            "cases": {key(c): {**r.summary, "stats": r.stats} for c, r in results.items()},
+            "published": {
+                "vlea_peak_lumbar_n": published.VLEA_PEAK_LUMBAR_N,
+                "constant_yield_95m_severe": published.CONSTANT_YIELD_95M_SEVERE,
+            },
+            "vlea_lumbar_investigation_95m_severe_n": investigation,
+            "wall_s": elapsed,
+        },
+    )
+    print(f"wrote {out}/chapter_3.json and figures")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
