@@ -38,6 +38,7 @@ def _add_sweep(sub) -> None:
     p.add_argument("--frequencies", type=float, nargs="+", help="explicit frequencies [Hz]")
     p.add_argument("--timestep", type=float, default=None, help="integration step [s]")
     p.add_argument("--out", type=Path, required=True, help="output folder")
+    p.add_argument("--rrd", type=Path, default=None, help="record the run to a rerun file")
     p.add_argument("--quiet", action="store_true", help="no progress output")
     p.set_defaults(func=_cmd_sweep)
 
@@ -65,6 +66,10 @@ def _cmd_sweep(args) -> int:
     )
     result = runners.run_sweep_job(job, progress=not args.quiet)
     paths = result.write(args.out)
+    if args.rrd is not None:
+        from .recording import record_sweep
+
+        paths["rrd"] = record_sweep(result, result.plant, args.rrd)
     if not args.quiet:
         print(runners.sweep_summary(result))
         print(f"wrote {', '.join(str(p) for p in paths.values())}")
@@ -140,6 +145,7 @@ def _add_crash(sub) -> None:
     p.add_argument("--stroke-m", type=float, default=0.292, help="available stroke [m]")
     p.add_argument("--cla-z", type=float, default=None, help="CLA gain Z [1/m] (default: tuned)")
     p.add_argument("--out", type=Path, required=True, help="output folder")
+    p.add_argument("--rrd", type=Path, default=None, help="record the drop to a rerun file")
     p.add_argument("--quiet", action="store_true", help="no summary output")
     p.set_defaults(func=_cmd_crash)
 
@@ -163,6 +169,10 @@ def _cmd_crash(args) -> int:
     )
     result = run_crash_job(job)
     paths = write_crash(result, args.out)
+    if args.rrd is not None:
+        from .recording import record_crash
+
+        paths["rrd"] = record_crash(result, result.plant, result.trace, args.rrd)
     if not args.quiet:
         for key in (
             "stroke_used_m",
@@ -177,6 +187,30 @@ def _cmd_crash(args) -> int:
     return 0
 
 
+def _add_view(sub) -> None:
+    p = sub.add_parser("view", help="open a recording in rerun's viewer")
+    p.add_argument("file", type=Path, help="a .rrd file written with --rrd")
+    p.set_defaults(func=_cmd_view)
+
+
+def _cmd_view(args) -> int:
+    import os
+    import shutil
+    import subprocess
+
+    if not args.file.is_file():
+        raise SeatmjError(f"recording not found: {args.file}")
+    if sys.platform.startswith("linux") and not (
+        os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")
+    ):
+        raise SeatmjError(
+            "no display (DISPLAY/WAYLAND_DISPLAY unset): cannot open rerun's viewer here"
+        )
+    viewer = shutil.which("rerun")
+    cmd = [viewer, str(args.file)] if viewer else [sys.executable, "-m", "rerun", str(args.file)]
+    return subprocess.call(cmd)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog="seatmj",
@@ -187,6 +221,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_sweep(sub)
     _add_modes(sub)
     _add_crash(sub)
+    _add_view(sub)
     return parser
 
 

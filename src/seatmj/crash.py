@@ -314,6 +314,8 @@ class CrashResult:
     series: dict[str, np.ndarray] = field(repr=False)
     summary: dict
     stats: dict
+    trace: Trace | None = field(default=None, repr=False)
+    plant: Plant | None = field(default=None, repr=False)
 
 
 def injury_risk(load_factor_g: float) -> float:
@@ -366,7 +368,14 @@ def run_crash(
         "model_file": str(plant.model_file),
         "simulated_s": sim.time - t_start,
     }
-    return CrashResult(config=dict(config or {}), series=series, summary=summary, stats=stats)
+    return CrashResult(
+        config=dict(config or {}),
+        series=series,
+        summary=summary,
+        stats=stats,
+        trace=trace,
+        plant=plant,
+    )
 
 
 def _concat(traces: list[Trace]) -> Trace:

@@ -85,6 +85,7 @@ class SweepResult:
     transmissibility: dict[str, np.ndarray]
     points: list[SweepPoint]
     stats: dict
+    plant: Plant | None = field(default=None, repr=False)
 
     def at(self, channel: str, frequency_hz: float) -> float:
         """|T| of ``channel`` at the swept frequency closest to ``frequency_hz``."""
@@ -250,5 +251,6 @@ def run_sweep(
             "timestep_s": float(plant.model.opt.timestep),
             "model_file": str(plant.model_file),
         },
+        plant=plant,
     )
     return result
