@@ -13,6 +13,6 @@
   <worldbody>
     <geom name="floor" type="plane" size="2 2 0.05" pos="0 0 -0.02" material="grid" contype="0" conaffinity="0"/>
     <light name="fill_light" pos="-1 1.5 2.5" dir="0.4 -0.6 -1" diffuse="0.4 0.4 0.4"/>
-    <camera name="side_view" pos="1.35 -1.25 1.0" xyaxes="0.68 0.73 0 -0.25 0.23 0.94"/>
+    <camera name="side_view" pos="1.75 -1.6 1.35" xyaxes="0.67 0.74 0 -0.29 0.26 0.92"/>
   </worldbody>
 </mujoco>

@@ -17,7 +17,7 @@
     <joint name="seat_pitch" type="hinge" axis="0 1 0"/>
     <!-- carriage + seat back: 5.48 kg of the 11.5 kg stroking seat (estimate) -->
     <inertial pos="0.07 0 0" mass="5.48" diaginertia="0.30 0.26 0.10"/>
-    <geom name="carriage" class="visual" type="box" size="0.02 0.22 0.17" pos="0.065 0 0" rgba="0.25 0.3 0.4 1"/>
+    <geom name="carriage" class="visual" type="box" size="0.008 0.22 0.17" pos="0.045 0 0" rgba="0.25 0.3 0.4 1"/>
     <geom name="seat_back" class="visual" type="box" size="0.015 0.22 0.34" pos="0.07 0 0.0" rgba="0.25 0.3 0.4 1"/>
     <site name="seat_top_imu" class="imu" pos="0.09 0 0.33"/>
 
