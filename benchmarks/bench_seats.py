@@ -114,18 +114,26 @@ def main() -> None:
             f"\nretrofit skyhook sweep, 12 points: run {run_s:.2f} s, recording {rec_s:.2f} s "
             f"-> overhead {100 * rec_s / run_s:.1f} %"
         )
-        crash_runs, crash_recs = [], []
-        for _ in range(3):
+        from seatmj.crash import CrashJob, run_crash_job, write_crash
+
+        record_crash(r, plant, r.trace, Path(tmp) / "warm.rrd")  # first call imports rerun
+        crash_runs, crash_cmds, crash_recs = [], [], []
+        for _ in range(REPEATS):
             t = time.perf_counter()
             r = run_crash(plant, crash_pulse("severe"), FieldOff(), MRDamper())
             crash_runs.append(time.perf_counter() - t)
             t = time.perf_counter()
+            job = run_crash_job(CrashJob(seat="retrofit", pulse="severe"))
+            write_crash(job, Path(tmp) / "drop")
+            crash_cmds.append(time.perf_counter() - t)
+            t = time.perf_counter()
             record_crash(r, plant, r.trace, Path(tmp) / "drop.rrd")
             crash_recs.append(time.perf_counter() - t)
-        run_c, rec_c = statistics.median(crash_runs), statistics.median(crash_recs)
+        run_c, cmd_c, rec_c = (statistics.median(x) for x in (crash_runs, crash_cmds, crash_recs))
         print(
-            f"retrofit SH-60 drop: run {run_c:.3f} s, recording {rec_c:.3f} s "
-            f"-> overhead {100 * rec_c / run_c:.1f} %"
+            f"retrofit SH-60 drop: stepping {run_c:.3f} s, whole crash job {cmd_c:.3f} s, "
+            f"recording {rec_c:.3f} s -> {100 * rec_c / cmd_c:.1f} % of the job "
+            f"({100 * rec_c / run_c:.0f} % of the stepping alone)"
         )
 
 

@@ -33,7 +33,10 @@ from .models import Plant
 SWEEP_RATE_HZ = 500.0
 """Sample rate of recorded sweep windows and poses [Hz]."""
 CRASH_RATE_HZ = 5000.0
-"""Sample rate of recorded crash drops [Hz]: the pulse lasts 50-100 ms."""
+"""Sample rate of recorded crash signals [Hz]: the pulse lasts 50-100 ms."""
+POSE_RATE_HZ = 1000.0
+"""Sample rate of recorded crash poses and roller forces [Hz] (each sample costs a
+forward pass; 50-100 frames of 3D per pulse)."""
 
 APP_ID = "seatmj"
 
@@ -243,7 +246,7 @@ def record_sweep(result, plant: Plant, path: Path, rate_hz: float = SWEEP_RATE_H
     return path
 
 
-def _send_signals(rec, plant: Plant, trace, sl, stroke: bool = True) -> None:
+def _send_signals(rec, plant: Plant, trace, sl, stroke: bool = True, pose_sl=None) -> None:
     t = trace.time[sl]
     a0 = trace.floor_accel[sl]
     _send_scalars(rec, "signals/floor_accel", t, a0)
@@ -257,20 +260,29 @@ def _send_signals(rec, plant: Plant, trace, sl, stroke: bool = True) -> None:
     for ch in plant.channels:
         values = trace.sensordata[sl, plant.channel_index(ch)] + (a0 if ch.absolute else 0.0)
         _send_scalars(rec, f"signals/channels/{ch.name}", t, values)
-    for name, f in roller_forces(plant.model, trace.qpos[sl], trace.qvel[sl]).items():
-        _send_scalars(rec, f"signals/rollers/{name}", t, f)
+    ps = sl if pose_sl is None else pose_sl
+    for name, f in roller_forces(plant.model, trace.qpos[ps], trace.qvel[ps]).items():
+        _send_scalars(rec, f"signals/rollers/{name}", trace.time[ps], f)
 
 
-def record_crash(result, plant: Plant, trace, path: Path, rate_hz: float = CRASH_RATE_HZ) -> Path:
+def record_crash(
+    result,
+    plant: Plant,
+    trace,
+    path: Path,
+    rate_hz: float = CRASH_RATE_HZ,
+    pose_rate_hz: float = POSE_RATE_HZ,
+) -> Path:
     """Record a crash drop: the seat in 3D and the crash CSV's columns over time."""
     path = Path(path)
     rec = _stream(path)
     _log_geoms(rec, plant.model)
     step = decimation(plant.model.opt.timestep, rate_hz)
     sl = slice(None, None, step)
+    pose_sl = slice(None, None, decimation(plant.model.opt.timestep, pose_rate_hz))
     s = result.series
     t = s["time_s"][sl]
-    _send_signals(rec, plant, trace, sl, stroke=False)
+    _send_signals(rec, plant, trace, sl, stroke=False, pose_sl=pose_sl)
     _send_scalars(rec, "signals/stroke", t, s["stroke_m"][sl])
     _send_scalars(rec, "signals/stroking_force", t, s["damper_force_n"][sl])
     _send_scalars(rec, "signals/desired_force", t, s["desired_force_n"][sl])
@@ -279,7 +291,7 @@ def record_crash(result, plant: Plant, trace, path: Path, rate_hz: float = CRASH
     if "spring_cap_travel_m" in s:
         _send_scalars(rec, "signals/spring_cap/travel", t, s["spring_cap_travel_m"][sl])
         _send_scalars(rec, "signals/spring_cap/bottomed", t, s["spring_cap_bottomed"][sl])
-    _send_poses(rec, plant.model, trace.time[sl], trace.qpos[sl])
+    _send_poses(rec, plant.model, trace.time[pose_sl], trace.qpos[pose_sl])
     import rerun.blueprint as rrb
 
     rec.send_blueprint(_blueprint([rrb.TimeSeriesView(origin="signals", name="crash signals")]))
