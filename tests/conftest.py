@@ -50,3 +50,23 @@ def assert_dissipative(trace, plant, atol: float = 1e-9) -> None:
     worst = power.min()
     assert worst >= -atol, f"damper injected power: min F*v = {worst} W"
     assert np.all(np.isfinite(power))
+
+
+_NAMED_OBJECTS = [
+    (mujoco.mjtObj.mjOBJ_BODY, "nbody", 1),  # body 0 is the world
+    (mujoco.mjtObj.mjOBJ_JOINT, "njnt", 0),
+    (mujoco.mjtObj.mjOBJ_GEOM, "ngeom", 0),
+    (mujoco.mjtObj.mjOBJ_SITE, "nsite", 0),
+    (mujoco.mjtObj.mjOBJ_SENSOR, "nsensor", 0),
+    (mujoco.mjtObj.mjOBJ_ACTUATOR, "nu", 0),
+    (mujoco.mjtObj.mjOBJ_TENDON, "ntendon", 0),
+    (mujoco.mjtObj.mjOBJ_LIGHT, "nlight", 0),
+    (mujoco.mjtObj.mjOBJ_CAMERA, "ncam", 0),
+]
+
+
+def assert_all_named(model: mujoco.MjModel) -> None:
+    """Every body, joint, geom, site, sensor, actuator, tendon, light and camera has a name."""
+    for obj, count, first in _NAMED_OBJECTS:
+        for i in range(first, getattr(model, count)):
+            assert mujoco.mj_id2name(model, obj, i), f"unnamed {obj.name} #{i}"

@@ -190,3 +190,20 @@ def test_layout_check_rejects_a_wrong_offset(sdof_50m):
     bad = replace(kernel.layout(), qvel=kernel.layout().qpos)
     with pytest.raises(CallbackError, match="qvel"):
         kernel.check_layout(bad, sdof_50m.model, data)
+
+
+@pytest.mark.parametrize("law", ["off", "skyhook"])
+def test_fast_path_matches_reference_on_the_retrofit_seat(law):
+    """The multibody seat: per-body floor forces (xfrc) in the reference, per-dof in neither
+    (hinges make the kernel use xfrc too), skyhook on suspension + FLEA velocity."""
+    from seatmj.sh60 import SH60Seat
+
+    plant = SH60Seat("retrofit").build()
+    controller = _controllers(plant)[law]
+    runs = [
+        Simulation(plant, Sine(A_02G, 9.0), controller, MRDamper(), 0.0, fast).step(3000)
+        for fast in (True, False)
+    ]
+    np.testing.assert_allclose(runs[0].qpos, runs[1].qpos, rtol=1e-8, atol=1e-12)
+    np.testing.assert_allclose(runs[0].log[:, :6], runs[1].log[:, :6], rtol=1e-7, atol=1e-8)
+    assert_dissipative(runs[0], plant)

@@ -12,30 +12,24 @@ from seatmj.excitation import Sine
 from seatmj.models import SdofSeat, load_spec, mjcf_dir, model_file
 from seatmj.simulation import Simulation
 
-from .conftest import A_02G
+from .conftest import A_02G, assert_all_named
 
 PLANTS = {
     "sdof_50m": lambda: SdofSeat.for_occupant("50m").build(),
     "sdof_5f": lambda: SdofSeat.for_occupant("5f").build(),
 }
 
-_NAMED = [
-    (mujoco.mjtObj.mjOBJ_BODY, "nbody", 1),  # body 0 is the world
-    (mujoco.mjtObj.mjOBJ_JOINT, "njnt", 0),
-    (mujoco.mjtObj.mjOBJ_GEOM, "ngeom", 0),
-    (mujoco.mjtObj.mjOBJ_SITE, "nsite", 0),
-    (mujoco.mjtObj.mjOBJ_SENSOR, "nsensor", 0),
-    (mujoco.mjtObj.mjOBJ_ACTUATOR, "nu", 0),
-    (mujoco.mjtObj.mjOBJ_TENDON, "ntendon", 0),
-]
-
 
 @pytest.mark.parametrize("name", sorted(PLANTS))
 def test_every_element_is_named(name):
-    model = PLANTS[name]().model
-    for obj, count, first in _NAMED:
-        for i in range(first, getattr(model, count)):
-            assert mujoco.mj_id2name(model, obj, i), f"unnamed {obj.name} #{i}"
+    assert_all_named(PLANTS[name]().model)
+
+
+def test_crash_and_scene_models_are_named():
+    from seatmj.crash import MreaSeat
+
+    assert_all_named(MreaSeat("50m").build().model)
+    assert_all_named(mujoco.MjModel.from_xml_path(str(model_file("scene.xml"))))
 
 
 @pytest.mark.parametrize("name", sorted(PLANTS))

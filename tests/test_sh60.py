@@ -20,7 +20,7 @@ from seatmj.simulation import Simulation
 from seatmj.sweep import frequency_grid, run_sweep
 from seatmj.units import G
 
-from .conftest import A_02G, assert_dissipative
+from .conftest import A_02G, assert_all_named, assert_dissipative
 
 
 @pytest.fixture(scope="module")
@@ -56,18 +56,7 @@ def test_steps_one_second_without_warnings(variant, occupant, cushion):
 
 @pytest.mark.parametrize("variant", sh60.VARIANTS)
 def test_every_element_is_named(variant):
-    model = sh60.SH60Seat(variant, cushion=True).build().model
-    for obj, count, first in [
-        (mujoco.mjtObj.mjOBJ_BODY, "nbody", 1),
-        (mujoco.mjtObj.mjOBJ_JOINT, "njnt", 0),
-        (mujoco.mjtObj.mjOBJ_GEOM, "ngeom", 0),
-        (mujoco.mjtObj.mjOBJ_SITE, "nsite", 0),
-        (mujoco.mjtObj.mjOBJ_SENSOR, "nsensor", 0),
-        (mujoco.mjtObj.mjOBJ_ACTUATOR, "nu", 0),
-        (mujoco.mjtObj.mjOBJ_LIGHT, "nlight", 0),
-    ]:
-        for i in range(first, getattr(model, count)):
-            assert mujoco.mj_id2name(model, obj, i), f"unnamed {obj.name} #{i}"
+    assert_all_named(sh60.SH60Seat(variant, cushion=True).build().model)
 
 
 @pytest.mark.parametrize("variant", sh60.VARIANTS)
