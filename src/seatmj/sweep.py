@@ -123,6 +123,13 @@ class SweepResult:
 
             fig, ax = plt.subplots(figsize=(7, 4.5))
             plot_transmissibility(self, ax=ax)
+            c = self.config
+            who = c.get("occupant") or f"{c.get('mass_kg')} kg"
+            ax.set_title(
+                f"{c.get('seat', '')} seat, {c.get('control', '')}, {who}, "
+                f"{c.get('amplitude_g', '')} g",
+                fontsize=9,
+            )
             paths["png"] = save_figure(fig, out / "sweep.png")
             plt.close(fig)
         payload = dict(self.config)
