@@ -15,7 +15,7 @@ checks that they agree); parameters are applied to them through ``MjSpec``.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, fields, replace
+from dataclasses import dataclass, field, fields
 
 import mujoco
 import numpy as np
@@ -314,8 +314,3 @@ def _copy_with_damping(model: mujoco.MjModel) -> mujoco.MjModel:
         cap = 0.5 * model.dof_M0[dof] / model.opt.timestep
         m.dof_damping[dof] = min(max(model.dof_damping[dof], 50.0) * 20.0, cap)
     return m
-
-
-def with_parameters(seat: SH60Seat, **changes) -> SH60Seat:
-    """A copy of ``seat`` with some physical parameters changed."""
-    return replace(seat, params=replace(seat.params, **changes))

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import SimulationError
+from .metrics import reduction
 from .modes import modal_analysis
 from .published import ROTOR_1P_HZ, ROTOR_4P_HZ
 from .runners import SweepJob, build_plant, run_sweep_job
@@ -114,7 +115,7 @@ def run_condition(
     unmod, sky = sweeps["unmodified"], sweeps["skyhook"]
 
     def red(channel: str, f: float) -> float:
-        return 1.0 - sky.at(channel, f) / unmod.at(channel, f)
+        return float(reduction(sky.at(channel, f), unmod.at(channel, f)))
 
     metrics = {
         "4p_vertical": red("rear_pan_z", ROTOR_4P_HZ),
