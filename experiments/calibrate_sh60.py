@@ -48,7 +48,21 @@ TARGETS = {
 }
 
 
-def evaluate(params: sh60.SeatParameters, points: int) -> tuple[float, dict]:
+# minimax objective: each target's deviation in units of its acceptance band.
+# Table 4.1 entries: 10 points; the dissertation's finding that the SDOF model
+# predicts the full model's 4P isolation: 5 points of the SDOF's own 79.1 %
+# (tests/test_sdof_published.py, Fig. 4.7 reproduction).
+BANDS = {
+    "4p_vertical": 0.10,
+    "rocking_longitudinal": 0.10,
+    "rocking_vertical": 0.10,
+    "1p_vertical": 0.10,
+    "t_4p_skyhook": 0.10,
+}
+SDOF_4P_ATTENUATION = 0.791
+
+
+def evaluate(params: sh60.SeatParameters, points: int, minimax: bool = False) -> tuple[float, dict]:
     unmod = modal_analysis(sh60.SH60Seat("unmodified", params=params).build(), fmax_hz=20)
     rocking = [m for m in unmod if 4.0 <= m.frequency_hz <= 12.0]
     f_pitch = min((m for m in rocking), key=lambda m: -m.share("seat_pitch"), default=None)
@@ -60,7 +74,12 @@ def evaluate(params: sh60.SeatParameters, points: int) -> tuple[float, dict]:
     if not 7.5 <= f_pan.frequency_hz <= 11.0:
         penalty += 1.0
     result = vs.run_condition(vs.CALIBRATION_CONDITION, points=points, seat_params=params)
-    err = sum((result.metrics[k] - v) ** 2 for k, v in TARGETS.items())
+    if minimax:
+        dev = [abs(result.metrics[k] - v) / BANDS[k] for k, v in TARGETS.items()]
+        dev.append(abs((1 - result.metrics["t_4p_skyhook"]) - SDOF_4P_ATTENUATION) / 0.05)
+        err = max(dev)
+    else:
+        err = sum((result.metrics[k] - v) ** 2 for k, v in TARGETS.items())
     info = dict(result.metrics, pitch_mode_hz=f_pitch.frequency_hz, pan_mode_hz=f_pan.frequency_hz)
     return err + penalty, info
 
@@ -70,6 +89,11 @@ def main() -> int:
     ap.add_argument("--evaluations", type=int, default=40)
     ap.add_argument("--points", type=int, default=12)
     ap.add_argument("--start", help="JSON object of starting parameter values")
+    ap.add_argument(
+        "--minimax",
+        action="store_true",
+        help="minimize the worst deviation in units of each target's acceptance band",
+    )
     args = ap.parse_args()
     start = sh60.CALIBRATED
     if args.start:
@@ -80,7 +104,7 @@ def main() -> int:
     def objective(x):
         params = replace(start, **{n: float(math.exp(v)) for n, v in zip(NAMES, x, strict=True)})
         t = time.perf_counter()
-        value, info = evaluate(params, args.points)
+        value, info = evaluate(params, args.points, args.minimax)
         history.append((value, {n: getattr(params, n) for n in NAMES}, info))
         print(
             f"{value:9.5f} {time.perf_counter() - t:5.1f}s "
@@ -94,13 +118,14 @@ def main() -> int:
         )
         return value
 
+    step = 0.08 if args.start else 0.35  # a local refinement from a given start
     minimize(
         objective,
         x0,
         method="Nelder-Mead",
         options={
             "maxfev": args.evaluations,
-            "initial_simplex": x0 + 0.35 * np.vstack([np.zeros(len(x0)), np.eye(len(x0))]),
+            "initial_simplex": x0 + step * np.vstack([np.zeros(len(x0)), np.eye(len(x0))]),
         },
     )
     best = min(history, key=lambda h: h[0])

@@ -25,8 +25,8 @@
     <default class="roller">
       <!-- roller on its own sprung mount, normal to the column face (x); the mount
            bottoms after 4 mm (estimate), which only crash loads reach -->
-      <!-- mount: 149 kN/m, 635 N s/m (calibrated: rocking near 6 Hz, peak heights) -->
-      <joint type="slide" axis="1 0 0" stiffness="149000" damping="635" range="-0.004 0.004"
+      <!-- mount: 166 kN/m, 638 N s/m (calibrated: rocking near 6 Hz, peak heights) -->
+      <joint type="slide" axis="1 0 0" stiffness="166000" damping="638" range="-0.004 0.004"
              solreflimit="0.0004 1" solimplimit="0.99 0.999 0.0002"/>
       <geom type="sphere" size="0.02" contype="1" conaffinity="0" condim="1"
             solref="0.0005 1" solimp="0.99 0.999 0.0002" rgba="0.15 0.15 0.15 1"/>

@@ -7,7 +7,7 @@
   Frame: x forward, z up; the carriage centre (the rollers' pitch centre) is on
   the column line 0.75 m above the floor, 0.35 m above the seat pan: the seat
   back carries the rollers, the pan hangs below them.  Roller geometry: column half-depth 25 mm + roller radius 20 mm
-  + clearance 1.59 mm per side (calibrated; the "large clearances" of
+  + clearance 1.54 mm per side (calibrated; the "large clearances" of
   seat-physics.md 1).
 -->
 <mujoco>
@@ -22,42 +22,42 @@
     <site name="seat_top_imu" class="imu" pos="0.09 0 0.33"/>
 
     <!-- rollers: upper (z +0.15) and lower (z -0.15), front and rear of each column -->
-    <body name="roller_left_upper_front" pos="0.04659 0.18 0.15">
+    <body name="roller_left_upper_front" pos="0.04654 0.18 0.15">
       <joint name="roller_left_upper_front" class="roller"/>
       <inertial pos="0 0 0" mass="0.25" diaginertia="4e-5 4e-5 4e-5"/>
       <geom name="roller_left_upper_front" class="roller"/>
     </body>
-    <body name="roller_left_upper_rear" pos="-0.04659 0.18 0.15">
+    <body name="roller_left_upper_rear" pos="-0.04654 0.18 0.15">
       <joint name="roller_left_upper_rear" class="roller"/>
       <inertial pos="0 0 0" mass="0.25" diaginertia="4e-5 4e-5 4e-5"/>
       <geom name="roller_left_upper_rear" class="roller"/>
     </body>
-    <body name="roller_left_lower_front" pos="0.04659 0.18 -0.15">
+    <body name="roller_left_lower_front" pos="0.04654 0.18 -0.15">
       <joint name="roller_left_lower_front" class="roller"/>
       <inertial pos="0 0 0" mass="0.25" diaginertia="4e-5 4e-5 4e-5"/>
       <geom name="roller_left_lower_front" class="roller"/>
     </body>
-    <body name="roller_left_lower_rear" pos="-0.04659 0.18 -0.15">
+    <body name="roller_left_lower_rear" pos="-0.04654 0.18 -0.15">
       <joint name="roller_left_lower_rear" class="roller"/>
       <inertial pos="0 0 0" mass="0.25" diaginertia="4e-5 4e-5 4e-5"/>
       <geom name="roller_left_lower_rear" class="roller"/>
     </body>
-    <body name="roller_right_upper_front" pos="0.04659 -0.18 0.15">
+    <body name="roller_right_upper_front" pos="0.04654 -0.18 0.15">
       <joint name="roller_right_upper_front" class="roller"/>
       <inertial pos="0 0 0" mass="0.25" diaginertia="4e-5 4e-5 4e-5"/>
       <geom name="roller_right_upper_front" class="roller"/>
     </body>
-    <body name="roller_right_upper_rear" pos="-0.04659 -0.18 0.15">
+    <body name="roller_right_upper_rear" pos="-0.04654 -0.18 0.15">
       <joint name="roller_right_upper_rear" class="roller"/>
       <inertial pos="0 0 0" mass="0.25" diaginertia="4e-5 4e-5 4e-5"/>
       <geom name="roller_right_upper_rear" class="roller"/>
     </body>
-    <body name="roller_right_lower_front" pos="0.04659 -0.18 -0.15">
+    <body name="roller_right_lower_front" pos="0.04654 -0.18 -0.15">
       <joint name="roller_right_lower_front" class="roller"/>
       <inertial pos="0 0 0" mass="0.25" diaginertia="4e-5 4e-5 4e-5"/>
       <geom name="roller_right_lower_front" class="roller"/>
     </body>
-    <body name="roller_right_lower_rear" pos="-0.04659 -0.18 -0.15">
+    <body name="roller_right_lower_rear" pos="-0.04654 -0.18 -0.15">
       <joint name="roller_right_lower_rear" class="roller"/>
       <inertial pos="0 0 0" mass="0.25" diaginertia="4e-5 4e-5 4e-5"/>
       <geom name="roller_right_lower_rear" class="roller"/>
@@ -67,7 +67,7 @@
          the columns: it bends down away from the seat back (second rocking mode) -->
     <body name="seat_pan" pos="0.08 0 -0.35">
       <!-- the pan's structure stops the flexure at +-0.15 rad (estimate; crash loads only) -->
-      <joint name="pan_flexure" type="hinge" axis="0 1 0" stiffness="15400" damping="20.5" springref="-0.004047"
+      <joint name="pan_flexure" type="hinge" axis="0 1 0" stiffness="14700" damping="19.2" springref="-0.005474"
              range="-0.15 0.15" solreflimit="0.0004 1" solimplimit="0.99 0.999 0.0002"/>
       <!-- 4.02 kg: 11.5 kg stroking seat - 5.48 kg frame - 8 x 0.25 kg rollers -->
       <inertial pos="0.2 0 0" mass="4.02" diaginertia="0.02 0.06 0.07"/>
@@ -76,11 +76,11 @@
            front at the front lip -->
       <site name="rear_pan_imu" class="imu" pos="0.11 0 0.015"/>
       <site name="front_pan_imu" class="imu" pos="0.40 0 0.015"/>
-      <!-- lumped occupant (test-stand dead weight), CG offset d = 0.161 m forward of
+      <!-- lumped occupant (test-stand dead weight), CG offset d = 0.188 m forward of
            the columns (calibrated), 0.10 m above the pan; 68.5 kg = 50th male
-           (seat-physics.md 6).  Flexure: 15.4 kN m/rad and 20.5 N m s/rad
-           (calibrated); springref levels the pan under the 50th male's 62.3 N m -->
-      <body name="occupant" pos="0.081 0 0.10">
+           (seat-physics.md 6).  Flexure: 14.7 kN m/rad and 19.2 N m s/rad
+           (calibrated); springref levels the pan under the 50th male's 80.5 N m -->
+      <body name="occupant" pos="0.108 0 0.10">
         <inertial pos="0 0 0" mass="68.5" diaginertia="1.2 1.3 1.1"/>
         <geom name="occupant" class="visual" type="box" size="0.17 0.18 0.09" rgba="0.75 0.6 0.45 1"/>
       </body>

@@ -439,7 +439,7 @@ def test_stroke_target_uses_the_open_stroke_without_bottoming():
     strict=True,
     reason="known and physical: before the caps bottom, the seat gains relative speed on "
     "the soft spring (33.6 mm of travel), so the retrofit's FLEA strokes more than the "
-    "unmodified seat's (minor pulse, 50th male: 83 vs 27 mm); see experiments/README.md",
+    "unmodified seat's (minor pulse, 50th male: 79 vs 30 mm); see experiments/README.md",
 )
 def test_retrofit_strokes_like_the_unmodified_seat():
     from seatmj.controllers import FieldOff

@@ -244,21 +244,10 @@ def _isolations(calibration_case, sdof_50m):
     return 1 - point.transmissibility["seat_z"], 1 - calibration_case.metrics["t_4p_skyhook"]
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="known shortfall: the calibrated multibody seat isolates 4P better (~87 %) than "
-    "the SDOF prediction (79 %) and the measurement (77 %); see README 'Published numbers'",
-)
 def test_sdof_predicts_the_full_model_at_4p(calibration_case, sdof_50m):
     """As the dissertation found: the SDOF skyhook 4P isolation within 5 points of the full model."""
     sdof_isolation, full_isolation = _isolations(calibration_case, sdof_50m)
     assert full_isolation == pytest.approx(sdof_isolation, abs=0.05)
-
-
-def test_sdof_and_full_model_agree_at_4p_within_10_points(calibration_case, sdof_50m):
-    """The weaker bound the model does meet: SDOF and multibody 4P isolation within 10 points."""
-    sdof_isolation, full_isolation = _isolations(calibration_case, sdof_50m)
-    assert full_isolation == pytest.approx(sdof_isolation, abs=0.10)
 
 
 def test_timestep_convergence(calibration_case):

@@ -235,6 +235,8 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("seatmj: interrupted; no complete result was written", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # output piped into `head` and closed: not an error
+        return 0
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -83,13 +83,13 @@ class SeatParameters:
         timestep_s: integration step [s].
     """
 
-    cg_offset_m: float = 0.161
+    cg_offset_m: float = 0.188
     occupant_height_m: float = 0.10
-    roller_clearance_m: float = 1.59e-3
-    roller_stiffness_n_per_m: float = 149e3
-    roller_damping_n_s_per_m: float = 635.0
-    flexure_stiffness_n_m_per_rad: float = 15400.0
-    flexure_damping_n_m_s_per_rad: float = 20.5
+    roller_clearance_m: float = 1.54e-3
+    roller_stiffness_n_per_m: float = 166e3
+    roller_damping_n_s_per_m: float = 638.0
+    flexure_stiffness_n_m_per_rad: float = 14700.0
+    flexure_damping_n_m_s_per_rad: float = 19.2
     flexure_preload_nm: float | None = None
     suspension_stiffness_n_per_m: float = 70.0 * N_PER_MM
     spring_cap_mass_kg: float = 1.0
