@@ -12,7 +12,10 @@ at: the other four conditions are predictions.  The result is printed; the
 frozen set lives in ``seatmj/sh60.py`` (copy it there by hand, with the
 printed objective, so the provenance stays reviewable).
 
-    python experiments/calibrate_sh60.py [--evaluations 40] [--points 12]
+    python experiments/calibrate_sh60.py [--evaluations 40] [--points 12] [--minimax] [--start JSON]
+
+The frozen set came from a least-squares search followed by a --minimax
+refinement (worst deviation in units of each acceptance band).
 """
 
 from __future__ import annotations
