@@ -458,3 +458,39 @@ def test_retrofit_strokes_like_the_unmodified_seat():
             pulse_name,
         )
         assert r["peak_load_factor_g"] == pytest.approx(u["peak_load_factor_g"], rel=0.05)
+
+
+def test_sh60_seat_with_the_biodynamic_occupant_matches_the_chain_reference():
+    """The unmodified SH-60 seat with the biodynamic occupant, made rigid apart from the
+    FLEA (stiff rollers and flexure, no clearance, no gravity as in Eqs. 1.5-1.15), is
+    the five-mass chain with the FLEA as a constant-force absorber on the 11.5 kg seat:
+    the scipy reference above with a constant yield at the FLEA load and no viscous
+    term.  Tolerances 3 % on the peak lumbar load and 3 mm on the stroke: the FLEA is a
+    regularized friction constraint (mujoco-notes.md), the reference a sharp tanh."""
+    from dataclasses import replace as dc_replace
+
+    from seatmj import sh60
+    from seatmj.controllers import FieldOff
+    from seatmj.damper import MRDamper
+    from seatmj.occupants import get_occupant
+
+    stiff = dc_replace(
+        sh60.CALIBRATED,
+        roller_clearance_m=0.0,
+        roller_stiffness_n_per_m=5e6,
+        flexure_stiffness_n_m_per_rad=5e6,
+    )
+    plant = sh60_crash_plant(
+        "unmodified", "50m", occupant_model="biodynamic", params=stiff, gravity=False
+    )
+    pulse = crash_pulse("medium")
+    sim = run_crash(plant, pulse, FieldOff(), MRDamper()).summary
+    flea = plant.model.dof_frictionloss[plant.model.joint("flea_stroke").dofadr[0]]
+    lumbar_ref, stroke_ref = biodynamic_reference(
+        get_occupant("50m").body_mass_kg,
+        pulse,
+        ConstantYield(float(flea)),
+        MREA(cp=0.0, v_eps=0.002),
+    )
+    assert sim["peak_lumbar_load_n"] == pytest.approx(lumbar_ref, rel=0.03)
+    assert sim["stroke_used_m"] == pytest.approx(stroke_ref, abs=3e-3)

@@ -13,6 +13,7 @@ import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
+import mujoco
 import numpy as np
 
 from . import kernel
@@ -241,32 +242,103 @@ HANDOVER_TOLERANCE_M = 0.5 * MM
 """The spring cap counts as bottomed within 0.5 mm of its stop."""
 
 
-def sh60_crash_plant(variant: str, occupant: str = "50m", stroke_m: float | None = None) -> Plant:
+_BIO_SEGMENTS = (
+    # name, joint, parent, position in the parent [m] (pelvis: relative to the CG
+    # offset on the pan), half size of its visual box [m]
+    ("pelvis", "pelvis_z", "seat_pan", (0.0, 0.0, 0.06), (0.12, 0.17, 0.06)),
+    ("upper_torso", "torso_z", "pelvis", (0.0, 0.0, 0.26), (0.1, 0.18, 0.18)),
+    ("viscera", "viscera_z", "upper_torso", (0.09, 0.0, -0.04), (0.04, 0.12, 0.1)),
+    ("head", "head_z", "upper_torso", (0.0, 0.0, 0.32), (0.09, 0.08, 0.1)),
+)
+
+
+def _add_biodynamic_occupant(
+    spec: mujoco.MjSpec, body: BiodynamicOccupant, cg_offset_x: float
+) -> None:
+    """Replace the lumped dead weight by the five-mass occupant on relative vertical slides."""
+    spec.delete(spec.body("occupant"))
+    for (name, joint, parent, pos, half), mass in zip(_BIO_SEGMENTS, body.masses, strict=True):
+        p = list(pos)
+        if name == "pelvis":
+            p[0] += cg_offset_x
+        b = spec.body(parent).add_body(name=name, pos=p, mass=mass, inertia=[0.05 * mass / 10] * 3)
+        b.explicitinertial = True
+        b.add_joint(name=joint, type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[0.0, 0.0, 1.0])
+        b.add_geom(
+            name=name,
+            type=mujoco.mjtGeom.mjGEOM_BOX,
+            size=list(half),
+            contype=0,
+            conaffinity=0,
+            group=1,
+            rgba=[0.75, 0.6, 0.45, 1.0],
+        )
+
+
+def sh60_crash_plant(
+    variant: str,
+    occupant: str = "50m",
+    stroke_m: float | None = None,
+    occupant_model: str = "lumped",
+    params=None,
+    gravity: bool = True,
+) -> Plant:
     """The vibration model's seat (same MJCF) set up for a drop: the FLEA is the stroke.
 
     ``stroke_m`` moves the FLEA's end of stroke (default 292 mm, the file's).
+    ``occupant_model='biodynamic'`` replaces the dead weight by the five-mass
+    occupant (Eqs. 1.5-1.14) on a chain of relative slides from the seat pan.
+    ``params`` overrides the seat's parameter set; ``gravity=False`` matches the
+    gravity-free crash equations (tests).
     """
     from dataclasses import replace
 
-    from .sh60 import SH60Seat
+    from .sh60 import SH60Seat, static_equilibrium
 
-    seat = SH60Seat(variant, occupant=occupant)
+    if occupant_model not in OCCUPANT_MODELS:
+        raise ParameterError(
+            f"unknown occupant model {occupant_model!r}; choose one of {', '.join(OCCUPANT_MODELS)}"
+        )
+    seat = (
+        SH60Seat(variant, occupant=occupant)
+        if params is None
+        else SH60Seat(variant, occupant=occupant, params=params)
+    )
     spec = seat.spec()
+    if not gravity:
+        spec.option.gravity = [0.0, 0.0, 0.0]
     if stroke_m is not None:
         if not stroke_m > 0:
             raise ParameterError(f"available stroke must be positive, got {stroke_m} m")
         flea = spec.joint("flea_stroke")
         flea.range = [-stroke_m, flea.range[1]]
+    extra: dict[int, float] = {}
+    bio = BiodynamicOccupant(get_occupant(occupant).body_mass_kg)
+    if occupant_model == "biodynamic":
+        offset = spec.body("occupant").pos[0]
+        _add_biodynamic_occupant(spec, bio, offset)
     model = compile_spec(spec, model_file(f"sh60_{variant}.xml"))
     base = seat.build()
     flea = model.joint("flea_stroke")
     ports = replace(base.ports, stroke_sign=-1.0, logged_dof=int(flea.dofadr[0]))
+    qpos0 = base.qpos0 if gravity else static_equilibrium(model)
+    mass = SEAT_STROKING_MASS_KG + seat.occupant_mass
+    if occupant_model == "biodynamic":
+        dofs = tuple(
+            int(model.joint(j).dofadr[0]) for j in ("pelvis_z", "torso_z", "viscera_z", "head_z")
+        )
+        extra = bio.userdata(dofs)
+        extra[kernel.BIO] = kernel.BIO_CHAIN
+        mass = SEAT_STROKING_MASS_KG + sum(bio.masses)
+        qpos0 = static_equilibrium(model, ports=ports, extra=extra)
     return replace(
         base,
+        name=variant,
         model=model,
         ports=ports,
-        supported_mass_kg=SEAT_STROKING_MASS_KG + seat.occupant_mass,
-        userdata_extra={},
+        supported_mass_kg=mass,
+        qpos0=qpos0,
+        userdata_extra=extra,
     )
 
 
@@ -436,7 +508,7 @@ def _sh60_series(plant: Plant, trace: Trace) -> dict[str, np.ndarray]:
         "damper_force_n": flea_force,  # the FLEA carries the stroking load
         "desired_force_n": np.full_like(a0, m.dof_frictionloss[flea.dofadr[0]]),
         "stop_force_n": np.zeros_like(a0),
-        "lumbar_load_n": np.zeros_like(a0),
+        "lumbar_load_n": trace.column("lumbar_load"),
         "mr_damper_force_n": -trace.column("damper_force"),
     }
     if plant.name == "retrofit":
@@ -678,7 +750,7 @@ def run_crash_job(job: CrashJob) -> CrashResult:
         if z is not None:
             config["cla_z"] = z
     else:
-        plant = sh60_crash_plant(job.seat, job.occupant, job.stroke_m)
+        plant = sh60_crash_plant(job.seat, job.occupant, job.stroke_m, job.model)
         damper = MRDamper(tau_s=tau)
         pulse, desc = make_pulse(job, plant.model.opt.timestep)
         controller = (
@@ -687,7 +759,7 @@ def run_crash_job(job: CrashJob) -> CrashResult:
         config = {
             "seat": job.seat,
             "occupant": job.occupant,
-            "occupant_model": "lumped",
+            "occupant_model": job.model,
             "available_stroke_m": job.stroke_m,
             "control": controller.name,
             "pulse": desc,

@@ -88,7 +88,8 @@ FLOOR_MODE = 46  # FLOOR_BODY: xfrc_applied per body; FLOOR_DOF: constant qfrc p
 DMP_KIND, MREA_CP, MREA_FY_MAX = 48, 49, 50  # DMP_FITS / DMP_MREA; [N s/m]; [N]
 STROKE_SIGN = 51  # stroke (compression) = STROKE_SIGN * qpos[piston]
 STOP_Z, STOP_K1, STOP_K3 = 52, 53, 54  # end stop (Eq. 1.15): [m], [N/m], [N/m^3]
-BIO = 55  # 1: biodynamic occupant forces (Eqs. 1.5-1.14) on the dofs below
+BIO = 55  # biodynamic occupant forces (Eqs. 1.5-1.14): BIO_ABSOLUTE or BIO_CHAIN
+BIO_ABSOLUTE, BIO_CHAIN = 1, 2  # bodies on world slides / a chain of relative slides
 BIO_DOF = 56  # pelvis, torso, viscera, head dofs: 56..59
 BIO_M = 60  # M2..M5 [kg]: 60..63
 BIO_K2C, BIO_C2C, BIO_K4, BIO_K5 = 64, 65, 66, 67  # [N/m], [N s/m], [N/m], [N/m]
@@ -340,10 +341,19 @@ def _biodynamic_forces(ud, qvel, qpos, qfrc_applied):
         int(ud[BIO_DOF + 2]),
         int(ud[BIO_DOF + 3]),
     )
-    j1 = int(ud[PISTON_QPOS])
-    z1 = qpos[j1]
-    z2, z3, z4, z5 = qpos[i2], qpos[i3], qpos[i4], qpos[i5]
-    w1, w2, w3, w4, w5 = qvel[i1], qvel[i2], qvel[i3], qvel[i4], qvel[i5]
+    chain = int(ud[BIO]) == BIO_CHAIN
+    if chain:
+        # relative slides: pelvis on the seat pan, torso on the pelvis, viscera and
+        # head on the torso (qpos = dof indices: the seat has only 1-dof joints)
+        z1, w1 = 0.0, 0.0
+        z2, w2 = qpos[i2], qvel[i2]
+        z3, w3 = z2 + qpos[i3], w2 + qvel[i3]
+        z4, w4 = z3 + qpos[i4], w3 + qvel[i4]
+        z5, w5 = z3 + qpos[i5], w3 + qvel[i5]
+    else:
+        z1 = qpos[int(ud[PISTON_QPOS])]
+        z2, z3, z4, z5 = qpos[i2], qpos[i3], qpos[i4], qpos[i5]
+        w1, w2, w3, w4, w5 = qvel[i1], qvel[i2], qvel[i3], qvel[i4], qvel[i5]
     m2, m3, m4, m5 = ud[BIO_M], ud[BIO_M + 1], ud[BIO_M + 2], ud[BIO_M + 3]
     # seat - pelvis: tissue K2 (nonlinear) in series with the cushion K2c
     d12 = z2 - z1
@@ -364,11 +374,17 @@ def _biodynamic_forces(ud, qvel, qpos, qfrc_applied):
     k4, k5 = ud[BIO_K4], ud[BIO_K5]
     f34 = k4 * (z3 - z4) + 2.0 * ud[BIO_ZETA + 2] * math.sqrt(m4 * k4) * (w3 - w4)  # on viscera (+)
     f35 = k5 * (z5 - z3) + 2.0 * ud[BIO_ZETA + 3] * math.sqrt(m5 * k5) * (w5 - w3)  # on torso (+)
-    qfrc_applied[i1] += f12
-    qfrc_applied[i2] += -f12 + f23
-    qfrc_applied[i3] += -f23 - f34 + f35
-    qfrc_applied[i4] += f34
-    qfrc_applied[i5] += -f35
+    if chain:  # joint-space forces of the elements along each relative slide
+        qfrc_applied[i2] += -f12
+        qfrc_applied[i3] += -f23
+        qfrc_applied[i4] += f34
+        qfrc_applied[i5] += -f35
+    else:
+        qfrc_applied[i1] += f12
+        qfrc_applied[i2] += -f12 + f23
+        qfrc_applied[i3] += -f23 - f34 + f35
+        qfrc_applied[i4] += f34
+        qfrc_applied[i5] += -f35
     return -f23
 
 

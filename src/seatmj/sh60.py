@@ -16,6 +16,7 @@ checks that they agree); parameters are applied to them through ``MjSpec``.
 from __future__ import annotations
 
 from dataclasses import dataclass, field, fields
+from pathlib import Path
 
 import mujoco
 import numpy as np
@@ -292,18 +293,30 @@ def flexure_static_moment(p: SeatParameters, occupant_mass: float, pan_body) -> 
     return G * (occupant_mass * occ_arm + pan_mass * pan_com_x)
 
 
-def static_equilibrium(model: mujoco.MjModel, seconds: float = 3.0) -> np.ndarray:
+def static_equilibrium(
+    model: mujoco.MjModel, seconds: float = 3.0, ports=None, extra: dict | None = None
+) -> np.ndarray:
     """Rest configuration under gravity: step a heavily damped copy until still.
 
-    Damping does not move an equilibrium; it only gets there sooner.  The
-    result is checked on the undamped model: residual accelerations must be
-    tiny (``tests/test_sh60.py`` checks it too).
+    Damping does not move an equilibrium; it only gets there sooner.  With
+    ``extra`` (callback-applied forces such as the biodynamic occupant's) the
+    copy steps under the control callback with the floor at rest.
+    ``tests/test_sh60.py`` checks the residual accelerations.
     """
     damped = _copy_with_damping(model)
-    data = mujoco.MjData(damped)
-    mujoco.mj_step(damped, data, nstep=round(seconds / damped.opt.timestep))
-    qpos = data.qpos.copy()
-    return qpos
+    nstep = round(seconds / damped.opt.timestep)
+    if not extra:
+        data = mujoco.MjData(damped)
+        mujoco.mj_step(damped, data, nstep=nstep)
+        return data.qpos.copy()
+    from .models import Plant
+    from .simulation import Simulation
+
+    plant = Plant("settle", damped, Path("."), ports, (), 1.0, 1.0, damped.qpos0.copy(), extra)
+    sim = Simulation(plant)
+    for _ in range(max(1, nstep // 5000)):
+        sim.step(5000)
+    return sim.data.qpos.copy()
 
 
 def _copy_with_damping(model: mujoco.MjModel) -> mujoco.MjModel:
