@@ -119,7 +119,14 @@ def biodynamic_reference(body_mass, pulse, law, mrea, stroke_m=0.292):
         d1 = z[0] - z0
         v_rel = w[0] - v_floor
         x, u = -d1, -v_rel  # compression and its rate
-        desired = law.load(x, u, a0, -v_floor)
+        if law.name == "stroke-target":
+            # the law acts on the occupied seat's mean stroking rate and the
+            # floor deceleration's slope (exact here; observed in the kernel)
+            u_mean = -np.dot(m, w - v_floor) / m.sum()
+            slope = (2 * peak / T if t < T / 2 else -2 * peak / T) if 0 < t < T else 0.0
+            desired = law.load(x, u_mean, a0, -v_floor, slope)
+        else:
+            desired = law.load(x, u, a0, -v_floor)
         df = (desired - f_filt) / tau if tau > 0 else 0.0
         f_use = f_filt if tau > 0 else desired
         th = math.tanh(v_rel / mrea.v_eps)
@@ -419,9 +426,10 @@ def _open_stroke(seat, pulse):
 
 @pytest.mark.xfail(
     strict=True,
-    reason="known shortfall: the stroke-target law's floor predictor (linearly falling "
-    "deceleration) and its rigid-seat model bottom out on the severe pulse with the soft "
-    "cushion; see the closing note and experiments/README.md",
+    reason="known shortfall: capped at the VLEA load, the stroke-target law still bottoms "
+    "out for the 95th male on the severe pulse (the soft cushion delays the occupant's "
+    "load) and leaves 10-20 % of the open stroke unused on the minor pulse; see "
+    "experiments/README.md",
 )
 def test_stroke_target_uses_the_open_stroke_without_bottoming():
     for occupant, pulse_name in PAIRS:

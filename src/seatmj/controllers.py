@@ -22,6 +22,8 @@ from abc import ABC, abstractmethod
 from dataclasses import dataclass
 from typing import ClassVar
 
+import numpy as np
+
 from .errors import ParameterError
 from .units import G
 
@@ -348,7 +350,9 @@ class StrokeTarget(CrashLaw):
     """Stroke-targeting law: the smallest constant deceleration that ends the relative
     motion at ``target_m`` of stroke (see ``kernel._stroke_target_load``), capped at
     ``cap_n`` (default the VLEA load, 14.5 g of the mass: the law never asks for
-    more than the load limiter would)."""
+    more than the load limiter would).  In a run its rate input is the occupied
+    seat's mean stroking rate, observed as ``du/dt = a0 - F/M`` from the floor
+    acceleration and the absorber's own force."""
 
     mass_kg: float
     target_m: float
@@ -367,32 +371,38 @@ class StrokeTarget(CrashLaw):
     def params(self) -> tuple[float, ...]:
         return (self.mass_kg, self.target_m, self.cap)
 
-    def load(self, stroke, rate, a_floor, v_floor_down) -> float:
+    def load(self, stroke, rate, a_floor, v_floor_down, slope: float = 0.0) -> float:
+        """The law of ``kernel._stroke_target_load``; ``rate`` is the occupied seat's
+        mean stroking rate and ``slope`` the floor deceleration's rate [m/s^3]."""
         from scipy.optimize import brentq
 
         remaining = max(self.target_m - stroke, 1e-9)
-        u, a_f, v_f = max(rate, 0.0), max(a_floor, 0.0), max(v_floor_down, 0.0)
+        u0, a_f, v_f = max(rate, 0.0), max(a_floor, 0.0), max(v_floor_down, 0.0)
+
+        def phase(u, x, b, c, duration):
+            # rate u + b t + c t^2 over `duration`: stop at its first zero
+            roots = [r.real for r in np.roots([c, b, u]) if abs(r.imag) < 1e-12 and r.real > 0]
+            t_stop = min(roots) if roots else -1.0
+            if 0.0 <= t_stop <= duration:
+                return True, 0.0, x + u * t_stop + b * t_stop**2 / 2 + c * t_stop**3 / 3
+            t = duration
+            return False, u + b * t + c * t * t, x + u * t + b * t * t / 2 + c * t**3 / 3
 
         def overshoot(decel: float) -> float:
-            # further stroke under constant occupant deceleration `decel`, the floor's
-            # deceleration falling linearly to zero as it loses its speed v_f
-            if a_f <= 0.0 or v_f <= 0.0:
-                return u * u / (2.0 * decel) if u > 0 else 0.0
-            tau_r = 2.0 * v_f / a_f
-
-            def rate_at(t):
-                return u + (a_f - decel) * t - a_f * t * t / (2.0 * tau_r)
-
-            def stroke_at(t):
-                return u * t + (a_f - decel) * t * t / 2.0 - a_f * t**3 / (6.0 * tau_r)
-
-            # the rate is a downward parabola starting at u >= 0: its positive root
-            qa, qb = -a_f / (2.0 * tau_r), a_f - decel
-            t_stop = (-qb - math.sqrt(qb * qb - 4.0 * qa * u)) / (2.0 * qa)
-            if t_stop <= tau_r:
-                return stroke_at(t_stop)
-            u_r = rate_at(tau_r)
-            return stroke_at(tau_r) + u_r * u_r / (2.0 * decel)
+            u, x = u0, 0.0
+            if a_f > 0.0 and v_f > 0.0:
+                if slope > 0.0:
+                    a_p = math.sqrt(slope * v_f + 0.5 * a_f * a_f)
+                    stopped, u, x = phase(u, x, a_f - decel, 0.5 * slope, (a_p - a_f) / slope)
+                    if stopped:
+                        return x
+                    stopped, u, x = phase(u, x, a_p - decel, -0.5 * slope, a_p / slope)
+                else:
+                    fall = 2.0 * v_f / a_f
+                    stopped, u, x = phase(u, x, a_f - decel, -0.5 * a_f / fall, fall)
+                if stopped:
+                    return x
+            return x + (u * u / (2.0 * decel) if u > 0.0 else 0.0)
 
         if overshoot(1e-9) <= remaining:
             return 0.0

@@ -99,6 +99,8 @@ BIO_K3 = 73  # K3 polynomial a0, a1, a2 (73..75), below BIO_K3_LIMIT; BIO_K3_BEY
 BIO_K3_LIMIT, BIO_K3_BEYOND = 76, 77
 S_LUMBAR, S_STOP = 78, 79  # last lumbar load and end-stop force [N]
 LOGGED_DOF = 80  # dof whose constraint force (FLEA friction + limits) the log records
+S_COM_RATE = 81  # stroke-target observer: the occupied seat's mean stroking rate [m/s]
+S_AF_PREV = 82  # floor acceleration of the previous step [m/s^2] (its slope)
 FLOOR_COEF = 96  # FLOOR_BODY: nbody masses [kg]; FLOOR_DOF: nv coefficients [kg]
 HEADER_SIZE = FLOOR_COEF
 DMP_FITS, DMP_MREA = 0, 1
@@ -248,7 +250,7 @@ def _mrea_yield_for_force(ud, force, v, th):
 
 
 @njit(cache=True, error_model="numpy")
-def _crash_load(ud, kind, stroke, rate, a_floor, v_floor_down):
+def _crash_load(ud, kind, stroke, rate, a_floor, v_floor_down, slope=0.0):
     """Desired stroking load [N] (>= 0) of a crash law; for CONSTANT_YIELD the yield.
 
     ``stroke`` is the compression [m], ``rate`` its rate [m/s] (> 0 stroking),
@@ -270,36 +272,68 @@ def _crash_load(ud, kind, stroke, rate, a_floor, v_floor_down):
         speed = max(rate, ud[p + 2])
         return min(ud[p] * speed * speed, ud[p + 1])
     if kind == CTL_STROKE_TARGET:
-        load = _stroke_target_load(ud[p], ud[p + 1], stroke, rate, a_floor, v_floor_down)
+        load = _stroke_target_load(ud[p], ud[p + 1], stroke, rate, a_floor, v_floor_down, slope)
         return min(load, ud[p + 2])
     return 0.0
 
 
 @njit(cache=True, error_model="numpy")
-def _relative_overshoot(decel, u, a_f, v_f):
-    """Largest further stroke if the occupied seat decelerates at ``decel`` from now.
+def _phase(u, x, b, c, duration):
+    """Advance ``u' = b + 2 c t`` (rate ``u + b t + c t^2``) over ``duration``.
 
-    The floor's deceleration is predicted to fall linearly from ``a_f`` to zero
-    while it loses its remaining speed ``v_f`` (the falling half of a pulse;
-    duration ``tau_r = 2 v_f / a_f``).  ``u`` is the stroking rate.  Closed
-    form: relative rate ``u + (a_f - D) t - a_f t^2 / (2 tau_r)`` until
-    ``tau_r``, then ``u_r - D (t - tau_r)``.
+    Returns ``(stopped, u_end, x_end)``: if the rate reaches zero inside the
+    phase, ``stopped`` is True and ``x_end`` is the stroke there.
     """
-    if a_f <= 0.0 or v_f <= 0.0:
-        return u * u / (2.0 * decel) if u > 0.0 else 0.0
-    tau_r = 2.0 * v_f / a_f
-    qa = -a_f / (2.0 * tau_r)
-    qb = a_f - decel
-    root = (-qb - math.sqrt(qb * qb - 4.0 * qa * u)) / (2.0 * qa)
-    if root <= tau_r:
-        return u * root + 0.5 * qb * root * root + qa * root * root * root / 3.0
-    x_r = u * tau_r + 0.5 * qb * tau_r * tau_r + qa * tau_r * tau_r * tau_r / 3.0
-    u_r = u + qb * tau_r + qa * tau_r * tau_r
-    return x_r + (u_r * u_r / (2.0 * decel) if u_r > 0.0 else 0.0)
+    # first positive root of c t^2 + b t + u = 0 within (0, duration]
+    t_stop = -1.0
+    if c == 0.0:
+        if b < 0.0:
+            t_stop = -u / b
+    else:
+        disc = b * b - 4.0 * c * u
+        if disc >= 0.0:
+            r = math.sqrt(disc)
+            for root in ((-b - r) / (2.0 * c), (-b + r) / (2.0 * c)):
+                if root > 0.0 and (t_stop < 0.0 or root < t_stop):
+                    t_stop = root
+    if 0.0 <= t_stop <= duration:
+        return True, 0.0, x + u * t_stop + 0.5 * b * t_stop * t_stop + c * t_stop**3 / 3.0
+    t = duration
+    return False, u + b * t + c * t * t, x + u * t + 0.5 * b * t * t + c * t**3 / 3.0
 
 
 @njit(cache=True, error_model="numpy")
-def _stroke_target_load(mass, target, stroke, rate, a_floor, v_floor_down):
+def _relative_overshoot(decel, u, a_f, v_f, slope):
+    """Largest further stroke if the occupied seat decelerates at ``decel`` from now.
+
+    The floor's future deceleration follows a symmetric triangle through the
+    present state: rising at ``slope`` [m/s^3] (when > 0) to the peak
+    ``a_p = sqrt(slope v_f + a_f^2 / 2)`` that removes the remaining floor speed
+    ``v_f``, then falling at the same slope to zero; when not rising, falling
+    linearly from ``a_f`` to zero while removing ``v_f``.  ``u`` is the
+    stroking rate; the relative acceleration is ``a_floor(t) - D``.
+    """
+    if u < 0.0:
+        u = 0.0
+    x = 0.0
+    if a_f > 0.0 and v_f > 0.0:
+        if slope > 0.0:
+            a_p = math.sqrt(slope * v_f + 0.5 * a_f * a_f)
+            stopped, u, x = _phase(u, x, a_f - decel, 0.5 * slope, (a_p - a_f) / slope)
+            if stopped:
+                return x
+            fall = a_p / slope
+            stopped, u, x = _phase(u, x, a_p - decel, -0.5 * slope, fall)
+        else:
+            fall = 2.0 * v_f / a_f
+            stopped, u, x = _phase(u, x, a_f - decel, -0.5 * a_f / fall, fall)
+        if stopped:
+            return x
+    return x + (u * u / (2.0 * decel) if u > 0.0 else 0.0)
+
+
+@njit(cache=True, error_model="numpy")
+def _stroke_target_load(mass, target, stroke, rate, a_floor, v_floor_down, slope):
     """Smallest constant deceleration that ends the relative motion at ``target`` stroke.
 
     ``D`` is found by bisection on the predicted further stroke
@@ -313,11 +347,11 @@ def _stroke_target_load(mass, target, stroke, rate, a_floor, v_floor_down):
     if remaining <= 0.0:
         remaining = 1e-9
     lo, hi = 0.0, 2e4  # [m/s^2], ~2000 g
-    if _relative_overshoot(1e-9, u, a_f, v_f) <= remaining:
+    if _relative_overshoot(1e-9, u, a_f, v_f, slope) <= remaining:
         return 0.0
     for _ in range(60):
         mid = 0.5 * (lo + hi)
-        if _relative_overshoot(mid, u, a_f, v_f) > remaining:
+        if _relative_overshoot(mid, u, a_f, v_f, slope) > remaining:
             lo = mid
         else:
             hi = mid
@@ -420,7 +454,15 @@ def control_step(t, qpos, qvel, ctrl, qfrc_applied, xfrc_applied, ud, qfrc_const
     elif kind >= CTL_PASSIVE:
         sign = ud[STROKE_SIGN]
         stroke = sign * qpos[int(ud[PISTON_QPOS])]
-        load = _crash_load(ud, kind, stroke, sign * v, a0, -v0)
+        rate = sign * v
+        if kind == CTL_STROKE_TARGET:
+            # the law acts on the whole occupied seat's mean stroking rate, observed
+            # from what it measures: d(u_mean)/dt = a0 - F_stroke / M (the occupant's
+            # forces are internal to the occupied seat)
+            rate = ud[S_COM_RATE]
+        slope = (a0 - ud[S_AF_PREV]) / ud[DT] if t > 0.0 else 0.0
+        ud[S_AF_PREV] = a0
+        load = _crash_load(ud, kind, stroke, rate, a0, -v0, slope)
         if kind == CTL_CONSTANT_YIELD:
             current = min(max(load, 0.0), ud[I_MAX])
         else:
@@ -453,6 +495,9 @@ def control_step(t, qpos, qvel, ctrl, qfrc_applied, xfrc_applied, ud, qfrc_const
         lumbar = _biodynamic_forces(ud, qvel, qpos, qfrc_applied)
     ud[S_LUMBAR] = lumbar
     ud[S_STOP] = stop
+    if kind == CTL_STROKE_TARGET:
+        resisting = ud[STROKE_SIGN] * force + stop
+        ud[S_COM_RATE] += ud[DT] * (a0 - resisting / ud[CTL_P])
 
     # 4. Coulomb friction of the seat
     fdof = int(ud[FRIC_DOF])
