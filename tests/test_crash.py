@@ -502,3 +502,32 @@ def test_sh60_seat_with_the_biodynamic_occupant_matches_the_chain_reference():
     )
     assert sim["peak_lumbar_load_n"] == pytest.approx(lumbar_ref, rel=0.03)
     assert sim["stroke_used_m"] == pytest.approx(stroke_ref, abs=3e-3)
+
+
+def test_crash_cli_sh60_with_the_biodynamic_occupant(tmp_path):
+    import json
+
+    from seatmj import cli
+
+    out = tmp_path / "drop"
+    assert (
+        cli.main(
+            [
+                "crash",
+                "--seat",
+                "retrofit",
+                "--occupant-model",
+                "biodynamic",
+                "--pulse",
+                "medium",
+                "--out",
+                str(out),
+                "--quiet",
+            ]
+        )
+        == 0
+    )
+    payload = json.loads((out / "crash.json").read_text())
+    assert payload["config"]["occupant_model"] == "biodynamic"
+    assert payload["peak_lumbar_load_n"] > 0 and payload["handover_floor_accel_g"] > 2.0
+    assert not payload["bottomed_out"]

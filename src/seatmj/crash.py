@@ -633,7 +633,8 @@ class CrashJob:
             law for the retrofit's MR damper (``off`` default); none for the
             unmodified seat.
         occupant: occupant preset.
-        occupant_model: ``biodynamic`` or ``lumped`` (multibody seats: lumped).
+        occupant_model: ``biodynamic`` or ``lumped`` (default: biodynamic on the
+            MREA seat, lumped on the SH-60 seats).
         pulse: preset name, or None with ``sink_rate``/``peak_g`` or ``pulse_file``.
         sink_rate: user pulse sink rate [m/s].
         peak_g: user pulse peak [g].
@@ -663,10 +664,6 @@ class CrashJob:
         if model not in OCCUPANT_MODELS:
             raise ParameterError(
                 f"unknown occupant model {model!r}; choose one of {', '.join(OCCUPANT_MODELS)}"
-            )
-        if self.seat != "mrea" and model != "lumped":
-            raise ParameterError(
-                "the SH-60 multibody seats carry the lumped occupant; use --seat mrea"
             )
         sources = sum(x is not None for x in (self.pulse, self.pulse_file)) + (
             self.sink_rate is not None or self.peak_g is not None
