@@ -124,7 +124,7 @@ def biodynamic_reference(body_mass, pulse, law, mrea, stroke_m=0.292):
             # floor deceleration's slope (exact here; observed in the kernel)
             u_mean = -np.dot(m, w - v_floor) / m.sum()
             slope = (2 * peak / T if t < T / 2 else -2 * peak / T) if 0 < t < T else 0.0
-            desired = law.load(x, u_mean, a0, -v_floor, slope)
+            desired = law.load(x, max(u_mean, u), a0, -v_floor, slope)
         else:
             desired = law.load(x, u, a0, -v_floor)
         df = (desired - f_filt) / tau if tau > 0 else 0.0
@@ -426,10 +426,9 @@ def _open_stroke(seat, pulse):
 
 @pytest.mark.xfail(
     strict=True,
-    reason="known shortfall: capped at the VLEA load, the stroke-target law still bottoms "
-    "out for the 95th male on the severe pulse (the soft cushion delays the occupant's "
-    "load) and leaves 10-20 % of the open stroke unused on the minor pulse; see "
-    "experiments/README.md",
+    reason="known shortfall: the stroke-target law just reaches the stop for the 95th male "
+    "on the severe pulse and leaves 6-19 % of the open stroke unused on the medium and "
+    "minor pulses (its prediction ignores the viscous floor); see experiments/README.md",
 )
 def test_stroke_target_uses_the_open_stroke_without_bottoming():
     for occupant, pulse_name in PAIRS:

@@ -350,9 +350,10 @@ class StrokeTarget(CrashLaw):
     """Stroke-targeting law: the smallest constant deceleration that ends the relative
     motion at ``target_m`` of stroke (see ``kernel._stroke_target_load``), capped at
     ``cap_n`` (default the VLEA load, 14.5 g of the mass: the law never asks for
-    more than the load limiter would).  In a run its rate input is the occupied
-    seat's mean stroking rate, observed as ``du/dt = a0 - F/M`` from the floor
-    acceleration and the absorber's own force."""
+    more than the load limiter would).  In a run its rate input is the larger of
+    the seat's stroking rate and the occupied seat's mean stroking rate, observed
+    as ``du/dt = a0 - F/M`` from the floor acceleration and the absorber's own
+    force."""
 
     mass_kg: float
     target_m: float

@@ -458,8 +458,9 @@ def control_step(t, qpos, qvel, ctrl, qfrc_applied, xfrc_applied, ud, qfrc_const
         if kind == CTL_STROKE_TARGET:
             # the law acts on the whole occupied seat's mean stroking rate, observed
             # from what it measures: d(u_mean)/dt = a0 - F_stroke / M (the occupant's
-            # forces are internal to the occupied seat)
-            rate = ud[S_COM_RATE]
+            # forces are internal to the occupied seat), or on the seat's own rate
+            # when the seat runs ahead (the cushion's stored energy driving it)
+            rate = max(ud[S_COM_RATE], rate)
         slope = (a0 - ud[S_AF_PREV]) / ud[DT] if t > 0.0 else 0.0
         ud[S_AF_PREV] = a0
         load = _crash_load(ud, kind, stroke, rate, a0, -v0, slope)
