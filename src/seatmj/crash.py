@@ -318,10 +318,10 @@ def sh60_crash_plant(
         offset = spec.body("occupant").pos[0]
         _add_biodynamic_occupant(spec, bio, offset)
     model = compile_spec(spec, model_file(f"sh60_{variant}.xml"))
-    base = seat.build()
     flea = model.joint("flea_stroke")
+    # the ports of *this* model: the biodynamic occupant adds joints
+    base = seat.plant(model, qpos0=model.qpos0.copy())
     ports = replace(base.ports, stroke_sign=-1.0, logged_dof=int(flea.dofadr[0]))
-    qpos0 = base.qpos0 if gravity else static_equilibrium(model)
     mass = SEAT_STROKING_MASS_KG + seat.occupant_mass
     if occupant_model == "biodynamic":
         dofs = tuple(
@@ -331,15 +331,9 @@ def sh60_crash_plant(
         extra[kernel.BIO] = kernel.BIO_CHAIN
         mass = SEAT_STROKING_MASS_KG + sum(bio.masses)
         qpos0 = static_equilibrium(model, ports=ports, extra=extra)
-    return replace(
-        base,
-        name=variant,
-        model=model,
-        ports=ports,
-        supported_mass_kg=mass,
-        qpos0=qpos0,
-        userdata_extra=extra,
-    )
+    else:
+        qpos0 = static_equilibrium(model)
+    return replace(base, ports=ports, supported_mass_kg=mass, qpos0=qpos0, userdata_extra=extra)
 
 
 # --- crash controllers by name ----------------------------------------------------

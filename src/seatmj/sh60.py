@@ -198,7 +198,11 @@ class SH60Seat:
 
     def build(self) -> Plant:
         path = model_file(f"sh60_{self.variant}.xml")
-        model = compile_spec(self.spec(), path)
+        return self.plant(compile_spec(self.spec(), path))
+
+    def plant(self, model: mujoco.MjModel, qpos0: np.ndarray | None = None) -> Plant:
+        """The runners' interface to a compiled model of this seat (``spec()``, possibly
+        edited); ``qpos0`` defaults to the model's static equilibrium."""
         retrofit = self.variant == "retrofit"
         flea = model.joint("flea_stroke")
         if retrofit:
@@ -228,12 +232,12 @@ class SH60Seat:
         return Plant(
             name=self.variant,
             model=model,
-            model_file=path,
+            model_file=model_file(f"sh60_{self.variant}.xml"),
             ports=ports,
             channels=channels,
             supported_mass_kg=self.supported_mass_kg,
             stiffness_n_per_m=self.params.suspension_stiffness_n_per_m,
-            qpos0=static_equilibrium(model),
+            qpos0=static_equilibrium(model) if qpos0 is None else qpos0,
         )
 
 
