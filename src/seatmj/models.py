@@ -161,13 +161,14 @@ class SdofSeat:
 
 
 def compile_spec(spec: mujoco.MjSpec, path: Path) -> mujoco.MjModel:
-    """Compile a spec with room for the kernel's userdata; clear error on failure."""
+    """Compile a spec with room for the kernel's userdata; clear error on failure.
+
+    ``nbody`` is the spec's body count and ``nv`` at most 6 per joint, so one
+    compile suffices (a few spare userdata slots at most).
+    """
+    need = userdata_size(len(spec.bodies), 6 * len(spec.joints))
+    spec.nuserdata = max(spec.nuserdata, need)
     try:
-        model = spec.compile()
-        need = userdata_size(model.nbody, model.nv)
-        if model.nuserdata < need:
-            spec.nuserdata = need
-            model = spec.compile()
+        return spec.compile()
     except ValueError as exc:
         raise ModelFileError(f"cannot compile model {path}: {exc}") from None
-    return model
