@@ -18,19 +18,24 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"seatmj: error: {message}\n")
 
 
-def _add_sweep(sub) -> None:
-    p = sub.add_parser("sweep", help="stepped-sine transmissibility of a seat")
-    p.add_argument("--seat", default="sdof", help="seat model: sdof, unmodified, retrofit")
+def _add_seat_args(p, default_seat: str) -> None:
+    """--seat, --occupant | --mass and --cushion, shared by sweep and modes."""
+    p.add_argument("--seat", default=default_seat, help="seat model: sdof, unmodified, retrofit")
     who = p.add_mutually_exclusive_group()
-    who.add_argument("--occupant", help="occupant preset: 5f, 50m, 95m")
+    who.add_argument("--occupant", default=None, help="occupant preset: 5f, 50m, 95m")
     who.add_argument(
         "--mass", type=float, help="explicit mass [kg]: SDOF supported mass, or multibody occupant"
     )
+    p.add_argument("--cushion", action="store_true", help="soft cushion under the occupant")
+
+
+def _add_sweep(sub) -> None:
+    p = sub.add_parser("sweep", help="stepped-sine transmissibility of a seat")
+    _add_seat_args(p, "sdof")
     p.add_argument("--control", default=None, help="off, constant, skyhook, groundhook")
     p.add_argument("--current", type=float, default=0.5, help="constant current [A]")
     p.add_argument("--zeta", type=float, help="replace the off-state damping by this ratio")
     p.add_argument("--friction", type=float, default=None, help="seat Coulomb friction [N]")
-    p.add_argument("--cushion", action="store_true", help="soft cushion under the occupant")
     p.add_argument("--amplitude-g", type=float, default=0.2, help="floor amplitude [g]")
     p.add_argument("--fmin", type=float, default=2.0, help="lowest frequency [Hz]")
     p.add_argument("--fmax", type=float, default=20.0, help="highest frequency [Hz]")
@@ -78,11 +83,7 @@ def _cmd_sweep(args) -> int:
 
 def _add_modes(sub) -> None:
     p = sub.add_parser("modes", help="modal analysis about the static equilibrium")
-    p.add_argument("--seat", default="unmodified", help="seat model: sdof, unmodified, retrofit")
-    who = p.add_mutually_exclusive_group()
-    who.add_argument("--occupant", default=None, help="occupant preset: 5f, 50m, 95m")
-    who.add_argument("--mass", type=float, help="explicit mass [kg]")
-    p.add_argument("--cushion", action="store_true", help="soft cushion under the occupant")
+    _add_seat_args(p, "unmodified")
     p.add_argument("--fmax", type=float, default=60.0, help="highest mode reported [Hz]")
     p.add_argument("--out", type=Path, required=True, help="output folder")
     p.set_defaults(func=_cmd_modes)
