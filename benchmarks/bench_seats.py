@@ -22,7 +22,7 @@ import numpy as np
 from seatmj import kernel
 from seatmj.callback import installed
 from seatmj.controllers import FieldOff, Skyhook, Vlea
-from seatmj.crash import MreaSeat, crash_pulse, run_crash, sh60_crash_plant
+from seatmj.crash import MreaSeat, crash_pulse, run_crash, sh60_crash_plant, stroke_target_for
 from seatmj.damper import MREA, MRDamper
 from seatmj.excitation import Sine
 from seatmj.recording import record_crash, record_sweep
@@ -74,7 +74,7 @@ def per_step(plant, controller, damper, excitation) -> tuple[float, float]:
 def main() -> None:
     kernel.compiled_callback()
     exc = Sine(0.2 * 9.81, 9.0)
-    print(f"{'model':34s} {'bare us/step':>12s} {'callback us/step':>16s} {'ratio':>6s}")
+    print(f"{'model':38s} {'bare us/step':>12s} {'callback us/step':>16s} {'ratio':>6s}")
     un = SH60Seat("unmodified").build()
     re = SH60Seat("retrofit").build()
     sky = Skyhook.for_seat(re.supported_mass_kg, re.stiffness_n_per_m)
@@ -84,10 +84,11 @@ def main() -> None:
         ("retrofit SH-60, field off", re, FieldOff(), MRDamper()),
         ("retrofit SH-60, skyhook", re, sky, MRDamper()),
         ("MREA seat, biodynamic, VLEA", mrea, Vlea.for_mass(80.0), MREA()),
+        ("MREA seat, biodynamic, stroke-target", mrea, stroke_target_for(MreaSeat("50m")), MREA()),
     ]
     for name, plant, ctl, damper in rows:
         bare, cb = per_step(plant, ctl, damper, exc if plant is not mrea else crash_pulse("severe"))
-        print(f"{name:34s} {1e6 * bare:12.2f} {1e6 * cb:16.2f} {cb / bare:6.2f}")
+        print(f"{name:38s} {1e6 * bare:12.2f} {1e6 * cb:16.2f} {cb / bare:6.2f}")
 
     # one crash drop (wall time of the whole run_crash call)
     drops = []
@@ -96,6 +97,15 @@ def main() -> None:
         run_crash(MreaSeat("95m").build(), crash_pulse("severe"), Vlea.for_mass(93.0), MREA())
         drops.append(time.perf_counter() - t)
     print(f"\none MREA crash drop (95th male, severe, VLEA): {statistics.median(drops):.3f} s wall")
+    drops = []
+    for _ in range(REPEATS):
+        t = time.perf_counter()
+        seat = MreaSeat("95m")
+        run_crash(seat.build(), crash_pulse("medium"), stroke_target_for(seat), MREA())
+        drops.append(time.perf_counter() - t)
+    print(
+        f"one MREA drop (95th male, medium, stroke-target): {statistics.median(drops):.3f} s wall"
+    )
     t = time.perf_counter()
     plant = sh60_crash_plant("retrofit", "50m")
     r = run_crash(plant, crash_pulse("severe"), FieldOff(), MRDamper())

@@ -43,6 +43,41 @@ def cases(cla_z: float) -> list[tuple[str, str, str, int]]:
     return out
 
 
+def published_note(case, results) -> tuple[str, str]:
+    """What seat-physics.md 7 publishes for ``case`` and, where it is a comparison
+    between cases, seatmj's value of the same comparison."""
+    law, occupant, pulse, tau = case
+    s = results[case].summary
+    if law == "passive":
+        return "bottoms out", ""
+    if law == "constant-yield":
+        c = published.CONSTANT_YIELD_95M_SEVERE
+        peak = s["peak_damper_force_n"]
+        return (
+            f"{1e3 * c['stroke_m']:.0f} mm, {1e-3 * c['peak_force_n']:.1f} kN peak, "
+            f"lumbar {c['peak_lumbar_n']:.0f} N",
+            f"{1e-3 * peak:.1f} kN peak",
+        )
+    if law == "vlea":
+        if tau == 0:
+            lumbar = published.VLEA_PEAK_LUMBAR_N[occupant]
+            return f"14.5 g held, no bottoming, lumbar {lumbar:.0f} N", ""
+        return "", ""
+    if law == "vpea":
+        vlea = results[("vlea", occupant, pulse, tau)].summary
+        less = 1e3 * (vlea["stroke_used_m"] - s["stroke_used_m"])
+        if tau == 0:
+            saving = 1e3 * published.VPEA_STROKE_SAVING_M
+            return f"~{saving:.0f} mm less stroke than VLEA", f"{less:.0f} mm less"
+        return "notch washes out with lag", f"{less:.0f} mm less than VLEA"
+    if law == "cla":
+        risk = "~20 % risk (14.5 g)" if pulse == "severe" else "~0 % risk"
+        return f"full stroke, {risk}", f"{100 * s['injury_risk']:.0f} % risk"
+    if law == "stroke-target":
+        return "(described, never built)", f"{100 * s['injury_risk']:.0f} % risk"
+    return "", ""
+
+
 def investigate_vlea_lumbar() -> dict[str, float]:
     """Readings that might reconcile the published VLEA lumbar loads (95th male: 7,570 N)."""
     from scipy.signal import butter, sosfiltfilt
@@ -92,7 +127,7 @@ def main() -> int:
     def run(case):
         law, occupant, pulse, tau = case
         seat = MreaSeat(occupant)
-        controller = build_crash_controller(law, seat.seat_mass_kg, seat.stroke_m, cla_z)
+        controller = build_crash_controller(law, seat, cla_z)
         return case, run_crash(seat.build(), crash_pulse(pulse), controller, MREA(tau_s=tau * 1e-3))
 
     results = {}
@@ -108,22 +143,17 @@ def main() -> int:
 
     print(f"CLA gain Z = {cla_z:.2f} 1/m (tuned: 50th male, severe, 95 % stroke)")
     print(
-        f"{'case':34s} {'stroke mm':>9s} {'bottom':>6s} {'load g':>7s} {'lumbar N':>9s} {'published':>22s}"
+        f"{'case':34s} {'stroke mm':>9s} {'bottom':>6s} {'load g':>7s} {'lumbar N':>9s}  published"
     )
+    notes = {}
     for case, res in results.items():
         s = res.summary
-        law, occupant, pulse, tau = case
-        pub = ""
-        if law == "vlea" and pulse == "severe" and tau == 0:
-            pub = f"lumbar {published.VLEA_PEAK_LUMBAR_N[occupant]:.0f} N"
-        if law == "constant-yield":
-            c = published.CONSTANT_YIELD_95M_SEVERE
-            pub = f"{1e3 * c['stroke_m']:.0f} mm, lumbar {c['peak_lumbar_n']:.0f} N"
-        if law == "cla":
-            pub = "full stroke"
+        pub, ours = published_note(case, results)
+        notes[key(case)] = {"published": pub, "seatmj": ours}
         print(
             f"{key(case):34s} {1e3 * s['stroke_used_m']:9.1f} {s['bottomed_out']!s:>6s} "
-            f"{s['peak_load_factor_g']:7.2f} {s['peak_lumbar_load_n']:9.0f} {pub:>22s}"
+            f"{s['peak_load_factor_g']:7.2f} {s['peak_lumbar_load_n']:9.0f}  {pub}"
+            + (f"  [seatmj: {ours}]" if ours else "")
         )
     print(f"\n{len(results)} drops in {elapsed:.1f} s (2 threads)")
 
@@ -159,7 +189,9 @@ def main() -> int:
         out / "chapter_3.json",
         {
             "cla_z": cla_z,
-            "cases": {key(c): {**r.summary, "stats": r.stats} for c, r in results.items()},
+            "cases": {
+                key(c): {**r.summary, "stats": r.stats, **notes[key(c)]} for c, r in results.items()
+            },
             "published": {
                 "vlea_peak_lumbar_n": published.VLEA_PEAK_LUMBAR_N,
                 "constant_yield_95m_severe": published.CONSTANT_YIELD_95M_SEVERE,

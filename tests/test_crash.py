@@ -23,6 +23,7 @@ from seatmj.crash import (
     pulse_from_csv,
     run_crash,
     sh60_crash_plant,
+    stroke_target_for,
 )
 from seatmj.damper import MREA
 from seatmj.errors import ParameterError
@@ -112,21 +113,14 @@ def biodynamic_reference(body_mass, pulse, law, mrea, stroke_m=0.292):
         v = -v0 + (peak * T * tt**2 if tt <= 0.5 else peak * T * (0.5 - (1 - tt) ** 2))
         return a, v
 
-    def rhs(t, y):
+    def rhs(t, y, held=None):
         z, w, f_filt = y[:5], y[5:10], y[10]
         a0, v_floor = floor(t)
         z0 = y[11]
         d1 = z[0] - z0
         v_rel = w[0] - v_floor
         x, u = -d1, -v_rel  # compression and its rate
-        if law.name == "stroke-target":
-            # the law acts on the occupied seat's mean stroking rate and the
-            # floor deceleration's slope (exact here; observed in the kernel)
-            u_mean = -np.dot(m, w - v_floor) / m.sum()
-            slope = (2 * peak / T if t < T / 2 else -2 * peak / T) if 0 < t < T else 0.0
-            desired = law.load(x, max(u_mean, u), a0, -v_floor, slope)
-        else:
-            desired = law.load(x, u, a0, -v_floor)
+        desired = held if held is not None else law.load(x, u, a0, -v_floor)
         df = (desired - f_filt) / tau if tau > 0 else 0.0
         f_use = f_filt if tau > 0 else desired
         th = math.tanh(v_rel / mrea.v_eps)
@@ -168,21 +162,37 @@ def biodynamic_reference(body_mass, pulse, law, mrea, stroke_m=0.292):
         lumbar = -f23
         return np.concatenate([w, acc, [df], [v_floor]]), lumbar, x
 
-    def f(t, y):
-        return rhs(t, y)[0]
-
     y0 = np.concatenate([np.zeros(5), np.full(5, -v0), [0.0], [0.0]])
     t_end = T + 0.15
-    sol = solve_ivp(
-        f, (0, t_end), y0, method="LSODA", rtol=1e-8, atol=1e-10, max_step=2e-5, dense_output=True
-    )
-    assert sol.success
-    ts = np.arange(0, t_end, 1e-5)
+    options = dict(method="LSODA", rtol=1e-8, atol=1e-10, max_step=2e-5, dense_output=True)
+    if law.name == "stroke-target":
+        # a sampled law: every period, from the exact state -- the seat's stroke and
+        # rate, the occupied seat's mean stroke and rate (observed in the kernel) and
+        # the floor deceleration's change since the last update -- a load held
+        # until the next update
+        pieces, t, y, a_prev, t_prev = [], 0.0, y0, 0.0, 0.0
+        while t < t_end - 1e-12:
+            z, w = y[:5] - y[11], y[5:10] - floor(t)[1]
+            a0, v_floor = floor(t)
+            slope = (a0 - a_prev) / (t - t_prev) if t > t_prev else 0.0
+            a_prev, t_prev = a0, t
+            com = (-np.dot(m, z) / m.sum(), -np.dot(m, w) / m.sum())
+            held = law.load(-z[0], -w[0], a0, -v_floor, slope, mrea.cp, com)
+            t_next = min(t + law.period_s, t_end)
+            sol = solve_ivp(lambda tt, yy, h=held: rhs(tt, yy, h)[0], (t, t_next), y, **options)
+            assert sol.success
+            pieces.append((t, t_next, sol, held))
+            t, y = t_next, sol.y[:, -1]
+    else:
+        sol = solve_ivp(lambda tt, yy: rhs(tt, yy)[0], (0, t_end), y0, **options)
+        assert sol.success
+        pieces = [(0.0, t_end, sol, None)]
     lumbar, stroke = [], []
-    for t in ts:
-        _, lum, x = rhs(t, sol.sol(t))
-        lumbar.append(lum)
-        stroke.append(x)
+    for t0, t1, sol, held in pieces:
+        for t in np.arange(t0, t1, 1e-5):
+            _, lum, x = rhs(t, sol.sol(t), held)
+            lumbar.append(lum)
+            stroke.append(x)
     return max(lumbar), max(stroke)
 
 
@@ -194,7 +204,7 @@ def _laws(seat):
         "vlea": Vlea.for_mass(m),
         "vpea": Vpea.for_mass(m),
         "cla": Cla.for_mass(m, 20.0),
-        "stroke-target": StrokeTarget(m, 0.98 * seat.stroke_m),
+        "stroke-target": stroke_target_for(seat),
     }
 
 
@@ -253,6 +263,8 @@ def test_compiled_crash_laws_equal_the_python_laws():
     seat = MreaSeat("50m")
     rng = np.random.default_rng(7)
     for law in _laws(seat).values():
+        if law.name == "stroke-target":  # keeps state: the next test
+            continue
         ud = np.zeros(kernel.HEADER_SIZE)
         p = law.params()
         ud[kernel.CTL_P : kernel.CTL_P + len(p)] = p
@@ -261,6 +273,36 @@ def test_compiled_crash_laws_equal_the_python_laws():
             a, vf = rng.uniform(0, 500), rng.uniform(0, 13)
             fast = kernel._crash_load(ud, law.kind, x, u, a, vf)
             assert fast == pytest.approx(law.load(x, u, a, vf), rel=1e-7, abs=1e-6), law.name
+
+
+def test_compiled_stroke_target_law_equals_the_python_law():
+    """kernel.stroke_target_load and StrokeTarget.load (the readable twin) find the same
+    load over random states (to rounding), and it is a crossing of the predicted
+    stroke through the stroke left (within 1 N of load)."""
+    from seatmj import kernel
+
+    seat = MreaSeat("50m")
+    law = stroke_target_for(seat)
+    cp = MREA().cp
+    rng = np.random.default_rng(11)
+    loads = []
+    for _ in range(25):
+        x, u = rng.uniform(0, 0.28), rng.uniform(0, 8)
+        com = (x + rng.uniform(0, 0.3), u + rng.uniform(-3, 4))
+        a, vf, slope = rng.uniform(0, 500), rng.uniform(0, 13), rng.uniform(-2e4, 2e4)
+        fast = kernel.stroke_target_load(law.params(), cp, x, u, *com, a, vf, slope)
+        assert fast == pytest.approx(law.load(x, u, a, vf, slope, cp, com), rel=1e-9)
+        loads.append(fast)
+        if 0 < fast < law.cap:
+            m_s = law.params()[4]
+            m_o = law.mass_kg - m_s
+            d = (law.mass_kg * com[0] - m_s * x) / m_o - x
+            w = (law.mass_kg * com[1] - m_s * u) / m_o - u
+            floor = law.floor_ahead(a, vf, slope)
+            left = law.target_m - x
+            assert law.predicted_stroke(fast, u, d, w, floor, cp) <= left
+            assert law.predicted_stroke(fast - 1.0, u, d, w, floor, cp) > left
+    assert 0 < np.count_nonzero(np.array(loads) < law.cap) < len(loads)  # both regimes
 
 
 def test_energy_balance_lumped_mrea():
@@ -424,42 +466,235 @@ def _open_stroke(seat, pulse):
     return min(seat.stroke_m, passive)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="known shortfall: the stroke-target law just reaches the stop for the 95th male "
-    "on the severe pulse and leaves 6-19 % of the open stroke unused on the medium and "
-    "minor pulses (its prediction ignores the viscous floor); see experiments/README.md",
-)
-def test_stroke_target_uses_the_open_stroke_without_bottoming():
-    for occupant, pulse_name in PAIRS:
-        seat = MreaSeat(occupant)
-        pulse = crash_pulse(pulse_name)
-        law = StrokeTarget(seat.seat_mass_kg, 0.98 * seat.stroke_m)
-        r = run_crash(seat.build(), pulse, law, MREA()).summary
-        vlea = run_crash(seat.build(), pulse, Vlea.for_mass(seat.seat_mass_kg), MREA()).summary
-        assert not r["bottomed_out"], (occupant, pulse_name)
-        assert r["stroke_used_m"] >= 0.95 * _open_stroke(seat, pulse), (occupant, pulse_name)
-        assert r["peak_load_factor_g"] <= 1.02 * vlea["peak_load_factor_g"], (occupant, pulse_name)
+# --- the stroke-target law's predictor ---------------------------------------
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="known and physical: before the caps bottom, the seat gains relative speed on "
-    "the soft spring (33.6 mm of travel), so the retrofit's FLEA strokes more than the "
-    "unmodified seat's (minor pulse, 50th male: 79 vs 30 mm); see experiments/README.md",
+def _two_mass_reference(law, load, u, d, w, floor, cp):
+    """The law's two-mass prediction integrated by scipy (RK45, 20 us steps): the
+    largest further seat stroke with the absorber at ``load``."""
+    m_s = law.params()[4]
+    m_o = law.mass_kg - m_s
+    a_f, slope, t_peak, t_end = floor
+
+    def a_floor(t):
+        if t >= t_end:
+            return 0.0
+        return (
+            a_f + slope * t
+            if t <= t_peak
+            else (a_f + slope * t_peak) * (t_end - t) / (t_end - t_peak)
+        )
+
+    def rhs(t, y):
+        _, u, d, w = y
+        a = a_floor(t)
+        f_c = max(law.cushion_n_per_m * d + law.cushion_n_s_per_m * w, 0.0) if d > 0 else 0.0
+        if u > 0:
+            acc = a + (f_c - max(load, cp * u)) / m_s
+        else:  # held while the forces on the seat stay below the load
+            acc = max(m_s * a + f_c - load, 0.0) / m_s
+        return [max(u, 0.0), acc, w, a - f_c / m_o - acc]
+
+    sol = solve_ivp(rhs, (0, 0.3), [0, u, d, w], rtol=1e-9, atol=1e-12, max_step=2e-5)
+    return sol.y[0].max()
+
+
+@pytest.mark.parametrize(
+    "load, rate, compression, compression_rate, a_floor, v_floor_down, slope",
+    [
+        (6000.0, 0.0, 0.0, 0.0, 100.0, 12.0, 2e4),  # early, floor rising
+        (9000.0, 2.0, 0.15, 3.0, 300.0, 5.0, -1e4),  # floor falling, cushion loading
+        (4000.0, 4.0, 0.25, -1.0, 0.0, 0.0, 0.0),  # after the pulse, cushion relaxing
+        (0.0, 1.0, 0.05, 1.0, 50.0, 3.0, 0.0),  # unpowered
+    ],
 )
-def test_retrofit_strokes_like_the_unmodified_seat():
+def test_stroke_target_prediction_matches_scipy(
+    load, rate, compression, compression_rate, a_floor, v_floor_down, slope
+):
+    """The compiled predictor and its readable twin agree to rounding, and both match
+    scipy's integration of the same two-mass model within 0.2 mm (RK4 at 0.5 ms
+    across the kinks of max(load, Cp u) and of the held seat; measured 0.03 mm)."""
+    from seatmj import kernel
+
+    law = stroke_target_for(MreaSeat("50m"))
+    cp = MREA().cp
+    floor = kernel._triangle_ahead(a_floor, v_floor_down, slope)
+    assert floor == pytest.approx(law.floor_ahead(a_floor, v_floor_down, slope))
+    model = (law.params()[4], law.mass_kg - law.params()[4], *law.params()[5:7], cp)
+    fast = kernel._predicted_stroke(load, rate, compression, compression_rate, floor, model)
+    twin = law.predicted_stroke(load, rate, compression, compression_rate, floor, cp)
+    assert fast == pytest.approx(twin, rel=1e-12)
+    ref = _two_mass_reference(law, load, rate, compression, compression_rate, floor, cp)
+    assert fast == pytest.approx(ref, abs=2e-4)
+
+
+def test_stroke_target_floor_prediction_continues_the_triangle():
+    """From any instant of a symmetric triangular pulse's rise, the predicted pulse
+    ahead is the pulse itself: the same peak, ending when the pulse ends."""
+    pulse = crash_pulse("medium")
+    law = stroke_target_for(MreaSeat("50m"))
+    slope = 2 * pulse.peak / pulse.duration
+    for t in (0.1, 0.3, 0.45):
+        t_abs = t * pulse.duration
+        a = slope * t_abs
+        v_down = pulse.sink_rate - 0.5 * slope * t_abs**2
+        a_f, s, t_peak, t_end = law.floor_ahead(a, v_down, slope)
+        assert a_f + s * t_peak == pytest.approx(pulse.peak, rel=1e-12)
+        assert t_end == pytest.approx(pulse.duration - t_abs, rel=1e-12)
+
+
+def test_stroke_target_one_mass_after_the_pulse_is_constant_deceleration():
+    """One rigid mass, no viscous floor, no floor motion left: the smallest constant
+    load that stops rate u in the stroke left s is M u^2 / (2 s) (to 0.1 %)."""
+    from seatmj import kernel
+
+    law = StrokeTarget(80.0, 0.29, cap_n=1e6)  # no seat pan model: one mass
+    for u, stroke in ((3.0, 0.1), (5.0, 0.05), (1.0, 0.25)):
+        expected = 80.0 * u * u / (2 * (0.29 - stroke))
+        fast = kernel.stroke_target_load(law.params(), 0.0, stroke, u, stroke, u, 0.0, 0.0, 0.0)
+        assert fast == pytest.approx(expected, rel=1e-3)
+        assert law.load(stroke, u, 0.0, 0.0) == pytest.approx(expected, rel=1e-3)
+
+
+def test_stroke_target_rejects_bad_parameters():
+    with pytest.raises(ParameterError, match="seat pan mass"):
+        StrokeTarget(80.0, 0.29, seat_mass_kg=90.0)
+    with pytest.raises(ParameterError, match="period"):
+        StrokeTarget(80.0, 0.29, period_s=0.0)
+    with pytest.raises(ParameterError, match="target stroke"):
+        StrokeTarget(80.0, -0.1)
+
+
+@pytest.mark.parametrize("occupant, pulse_name", PAIRS)
+def test_stroke_target_uses_the_open_stroke_without_bottoming(occupant, pulse_name):
+    """Issue 4, item 8: at tau = 0 the stroke-target law never bottoms, uses >= 95 % of
+    the stroke open to it and peaks no more than 2 % above VLEA's load factor."""
+    seat = MreaSeat(occupant)
+    pulse = crash_pulse(pulse_name)
+    r = run_crash(seat.build(), pulse, stroke_target_for(seat), MREA()).summary
+    vlea = run_crash(seat.build(), pulse, Vlea.for_mass(seat.seat_mass_kg), MREA()).summary
+    assert not r["bottomed_out"]
+    assert r["stroke_used_m"] >= 0.95 * _open_stroke(seat, pulse)
+    assert r["peak_load_factor_g"] <= 1.02 * vlea["peak_load_factor_g"]
+
+
+def _retrofit_masses(occupant):
+    from seatmj.sh60 import CALIBRATED, SH60Seat
+
+    carried = SH60Seat("retrofit", occupant=occupant).supported_mass_kg  # seat + cap
+    return carried - CALIBRATED.spring_cap_mass_kg, carried
+
+
+def lumped_handover(occupant, pulse):
+    """The retrofit load path in one dimension, integrated by scipy: the occupied seat
+    and the spring cap on the 70 N/mm springs and the field-off MR dampers, from
+    static equilibrium, until the cap has travelled the handover gap.  Returns
+    (handover time [s], relative speed there [m/s], floor acceleration [m/s^2])."""
+    from seatmj.damper import MRDamper
+    from seatmj.sh60 import CALIBRATED
+
+    _, carried = _retrofit_masses(occupant)
+    k = CALIBRATED.suspension_stiffness_n_per_m
+    gap = CALIBRATED.handover_travel - carried * G / k
+    damper = MRDamper()
+
+    def spring(t, y):  # compression from static and its rate
+        a = float(pulse.acceleration(t))
+        return [y[1], a - (k * y[0] + float(damper.force(0.0, y[1]))) / carried]
+
+    def closes(t, y):
+        return y[0] - gap
+
+    closes.terminal, closes.direction = True, 1
+    s = solve_ivp(spring, (0, 1.0), [0.0, 0.0], events=closes, max_step=1e-4, rtol=1e-9, atol=1e-12)
+    t_h = s.t_events[0][0]
+    return t_h, s.y_events[0][0][1], float(pulse.acceleration(t_h))
+
+
+def lumped_flea_stroke(occupant, pulse, t0=0.0, v0=0.0):
+    """FLEA stroke [m] of the occupied seat sliding at the FLEA load from ``t0`` with
+    relative speed ``v0``: ``s'' = a + g - F_FLEA / M`` while sliding (gravity on,
+    as in ``sh60_crash_plant``).  t0 = v0 = 0 is the unmodified seat."""
+    from seatmj.sh60 import CALIBRATED
+
+    mass, _ = _retrofit_masses(occupant)
+    flea = CALIBRATED.flea_load_n
+
+    def rhs(t, y):
+        acc = float(pulse.acceleration(t)) + G - flea / mass
+        return [max(y[1], 0.0), 0.0 if (y[1] <= 0 and acc < 0) else acc]
+
+    def stopped(t, y):
+        return y[1] + (1.0 if t < pulse.end_time else 0.0)
+
+    stopped.terminal = True
+    sol = solve_ivp(
+        rhs,
+        (t0, pulse.end_time + 0.5),
+        [0.0, v0],
+        events=stopped,
+        max_step=1e-4,
+        rtol=1e-9,
+        atol=1e-12,
+    )
+    return sol.y[0].max()
+
+
+def _sh60_drop(variant, occupant, pulse_name):
     from seatmj.controllers import FieldOff
     from seatmj.damper import MRDamper
 
+    plant = sh60_crash_plant(variant, occupant)
+    return run_crash(plant, crash_pulse(pulse_name), FieldOff(), MRDamper()).summary
+
+
+@pytest.mark.parametrize("occupant, pulse_name", PAIRS)
+def test_spring_caps_bottom_when_the_lumped_spring_model_says(occupant, pulse_name):
+    """Under a crash pulse the caps bottom when the occupied seat on the spring has
+    travelled the handover gap: time within 1.5 ms and floor acceleration within 5 %
+    of the one-dimensional reference (the multibody seat adds rocking, rollers and
+    the cushion; measured: 0.2-1.0 ms later, 1.2-3.2 % higher)."""
+    t_h, _, a_h = lumped_handover(occupant, crash_pulse(pulse_name))
+    r = _sh60_drop("retrofit", occupant, pulse_name)
+    assert r["handover_time_s"] == pytest.approx(t_h, abs=1.5e-3)
+    assert r["handover_floor_accel_g"] * G == pytest.approx(a_h, rel=0.05)
+
+
+@pytest.mark.parametrize("occupant", ["5f", "50m", "95m"])
+def test_retrofit_flea_stroke_is_the_speed_gained_on_the_spring(occupant):
+    """Why the retrofit strokes more than the unmodified seat: the seat reaches the
+    handover stop at 2-3 m/s relative to the floor (22 mm of soft travel against a
+    pulse rising at ~1,000 g/s), and the FLEA must also absorb that.  On the
+    medium pulse (no bottoming) the multibody retrofit's FLEA stroke is the
+    one-dimensional reference's within 6 % (measured 0.2-2.9 % below), and both
+    exceed their unmodified seat's by more than half."""
+    pulse = crash_pulse("medium")
+    t_h, v_h, _ = lumped_handover(occupant, pulse)
+    retro_ref = lumped_flea_stroke(occupant, pulse, t_h, v_h)
+    unmod_ref = lumped_flea_stroke(occupant, pulse)
+    retro = _sh60_drop("retrofit", occupant, "medium")
+    unmod = _sh60_drop("unmodified", occupant, "medium")
+    assert not retro["bottomed_out"]
+    assert retro["stroke_used_m"] == pytest.approx(retro_ref, rel=0.06)
+    assert retro_ref > 1.5 * unmod_ref
+    assert retro["stroke_used_m"] > 1.5 * unmod["stroke_used_m"]
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="contradicted by the physics: the dissertation asserts (never simulated) that "
+    "the retrofit's FLEA strokes exactly as the unmodified seat's; the seat reaches the "
+    "handover stop at 2-3 m/s, so it strokes 60-3700 % more (50th male: 79 vs 30 mm minor, "
+    "208 vs 125 mm medium), as the one-dimensional references above also say; see "
+    "experiments/README.md",
+)
+def test_retrofit_strokes_like_the_unmodified_seat():
+    """Issue 4, item 8, as written: stroke and peak load factor within 5 % on all nine
+    pairs.  Kept as a strict expected failure: if a model change ever makes it
+    pass, the physics above has changed and must be re-examined."""
     for occupant, pulse_name in PAIRS:
-        runs = {
-            v: run_crash(
-                sh60_crash_plant(v, occupant), crash_pulse(pulse_name), FieldOff(), MRDamper()
-            ).summary
-            for v in ("unmodified", "retrofit")
-        }
-        u, r = runs["unmodified"], runs["retrofit"]
+        u = _sh60_drop("unmodified", occupant, pulse_name)
+        r = _sh60_drop("retrofit", occupant, pulse_name)
         assert r["stroke_used_m"] == pytest.approx(u["stroke_used_m"], rel=0.05), (
             occupant,
             pulse_name,

@@ -22,8 +22,6 @@ from abc import ABC, abstractmethod
 from dataclasses import dataclass
 from typing import ClassVar
 
-import numpy as np
-
 from .errors import ParameterError
 from .units import G
 
@@ -345,72 +343,185 @@ class Cla(CrashLaw):
         return min(self.gain * speed * speed, self.cap_n)
 
 
+STROKE_TARGET_PERIOD_S = 1e-3
+"""Default update period of the stroke-target law [s] (1 kHz; seatmj default).  Its
+prediction is the costly part of a step; the held load changes by a fraction of
+a percent per period, and the MREA's own response (Eq. 3.3) is milliseconds."""
+CUSHION_N_PER_M, CUSHION_N_S_PER_M = 37.7e3, 159.0
+"""The seat cushion of the biodynamic occupant (Table 1.1, K2c and C2c)."""
+# as kernel.PREDICT_STEP_S, kernel.PREDICT_STEPS, kernel.LOAD_BISECTIONS
+PREDICT_STEP_S, PREDICT_STEPS, LOAD_BISECTIONS = 5e-4, 600, 24
+
+
 @dataclass(frozen=True)
 class StrokeTarget(CrashLaw):
-    """Stroke-targeting law: the smallest constant deceleration that ends the relative
-    motion at ``target_m`` of stroke (see ``kernel._stroke_target_load``), capped at
-    ``cap_n`` (default the VLEA load, 14.5 g of the mass: the law never asks for
-    more than the load limiter would).  In a run its rate input is the larger of
-    the seat's stroking rate and the occupied seat's mean stroking rate, observed
-    as ``du/dt = a0 - F/M`` from the floor acceleration and the absorber's own
-    force."""
+    """Stroke-targeting law: the smallest constant absorber load that ends the seat's
+    stroke at ``target_m``, capped at ``cap_n`` (default the VLEA load, 14.5 g of
+    the mass: it never asks for more than the load limiter would).
+
+    Every ``period_s`` it predicts the rest of the drop with a two-mass model of
+    the occupied seat -- the seat pan (``seat_mass_kg``) and the occupant (the
+    rest of ``mass_kg``) on the cushion -- from what it measures: the seat's
+    stroke and rate, the floor's deceleration and its slope (continued as a
+    symmetric triangle that removes the floor's remaining speed), and the
+    occupied seat's mean motion, observed as ``du/dt = a0 - F/M`` from the
+    floor and the absorber's own force.  The absorber is modelled as it is:
+    the larger of the load and its viscous floor ``Cp u`` while stroking,
+    holding the seat while the forces on it stay below the load.  The load is
+    found by bisection and held until the next update.
+
+    Attributes:
+        mass_kg: occupied seat mass M [kg] (weight sensor).
+        target_m: stroke at which the seat should stop [m].
+        cap_n: largest load asked [N] (None: 14.5 g M).
+        period_s: update period [s].
+        seat_mass_kg: the stroking seat pan's own mass [kg]; None: no occupant
+            model (one rigid mass, as with the lumped occupant).
+        cushion_n_per_m, cushion_n_s_per_m: the cushion the law assumes
+            between seat and occupant [N/m], [N s/m] (Table 1.1).
+    """
 
     mass_kg: float
     target_m: float
     cap_n: float | None = None
+    period_s: float = STROKE_TARGET_PERIOD_S
+    seat_mass_kg: float | None = None
+    cushion_n_per_m: float = CUSHION_N_PER_M
+    cushion_n_s_per_m: float = CUSHION_N_S_PER_M
     kind: ClassVar[int] = CTL_STROKE_TARGET
     name: ClassVar[str] = "stroke-target"
 
     def __post_init__(self) -> None:
         _positive("mass", self.mass_kg, "kg")
         _positive("target stroke", self.target_m, "m")
+        _positive("stroke-target update period", self.period_s, "s")
+        if self.cap_n is not None:
+            _positive("stroke-target cap", self.cap_n, "N")
+        if self.seat_mass_kg is not None:
+            _positive("seat pan mass", self.seat_mass_kg, "kg")
+            if not self.seat_mass_kg <= self.mass_kg:
+                raise ParameterError(
+                    f"seat pan mass {self.seat_mass_kg} kg exceeds the occupied seat's {self.mass_kg} kg"
+                )
+        _positive("cushion stiffness", self.cushion_n_per_m, "N/m")
+        if not self.cushion_n_s_per_m >= 0:
+            raise ParameterError(f"cushion damping must be >= 0, got {self.cushion_n_s_per_m}")
 
     @property
     def cap(self) -> float:
         return self.cap_n if self.cap_n is not None else ALPHA_VLEA * G * self.mass_kg
 
     def params(self) -> tuple[float, ...]:
-        return (self.mass_kg, self.target_m, self.cap)
+        seat = self.seat_mass_kg if self.seat_mass_kg is not None else self.mass_kg
+        return (
+            self.mass_kg,
+            self.target_m,
+            self.cap,
+            self.period_s,
+            seat,
+            self.cushion_n_per_m,
+            self.cushion_n_s_per_m,
+        )
 
-    def load(self, stroke, rate, a_floor, v_floor_down, slope: float = 0.0) -> float:
-        """The law of ``kernel._stroke_target_load``; ``rate`` is the occupied seat's
-        mean stroking rate and ``slope`` the floor deceleration's rate [m/s^3]."""
-        from scipy.optimize import brentq
+    def command(self, inputs: ControlInputs) -> tuple[float, float]:
+        raise NotImplementedError(
+            "the stroke-target law keeps an observer's state; it runs in the compiled kernel"
+        )
 
+    def predicted_stroke(self, load, rate, compression, compression_rate, floor, cp) -> float:
+        """Largest further seat stroke [m] with the absorber at ``load`` [N] from now
+        (the readable twin of ``kernel._predicted_stroke``).  ``compression`` is the
+        occupant's stroke minus the seat's [m]; ``floor = (a_f, slope, t_peak, t_end)``
+        the pulse ahead [m/s^2, m/s^3, s, s]."""
+        m_s = self.params()[4]
+        m_o = self.mass_kg - m_s
+        k_c, c_c = self.cushion_n_per_m, self.cushion_n_s_per_m
+        a_f, slope, t_peak, t_end = floor
+
+        def floor_at(t):
+            if t >= t_end:
+                return 0.0
+            if t <= t_peak:
+                return a_f + slope * t
+            return (a_f + slope * t_peak) * (t_end - t) / (t_end - t_peak)
+
+        def accel(t, u, d, w):
+            a = floor_at(t)
+            f_c = max(k_c * d + c_c * w, 0.0) if (m_o > 0 and d > 0) else 0.0
+            if u > 0:
+                acc_s = a + (f_c - max(load, cp * u)) / m_s
+            else:
+                drive = m_s * a + f_c
+                acc_s = (drive - load) / m_s if drive > load else 0.0
+            return acc_s, (a - f_c / m_o - acc_s) if m_o > 0 else 0.0
+
+        h = PREDICT_STEP_S
+        u, d, w = max(rate, 0.0), compression, compression_rate
+        x = best = t = 0.0
+        for _ in range(PREDICT_STEPS):
+            a1, b1 = accel(t, u, d, w)
+            u2, d2, w2 = max(u + h / 2 * a1, 0.0), d + h / 2 * w, w + h / 2 * b1
+            a2, b2 = accel(t + h / 2, u2, d2, w2)
+            u3, d3, w3 = max(u + h / 2 * a2, 0.0), d + h / 2 * w2, w + h / 2 * b2
+            a3, b3 = accel(t + h / 2, u3, d3, w3)
+            u4, d4, w4 = max(u + h * a3, 0.0), d + h * w3, w + h * b3
+            a4, b4 = accel(t + h, u4, d4, w4)
+            x += h * (u + 2 * u2 + 2 * u3 + u4) / 6
+            u = max(u + h * (a1 + 2 * a2 + 2 * a3 + a4) / 6, 0.0)
+            d += h * (w + 2 * w2 + 2 * w3 + w4) / 6
+            w += h * (b1 + 2 * b2 + 2 * b3 + b4) / 6
+            t += h
+            best = max(best, x)
+            if t > t_end and u <= 0 and w <= 0:
+                break
+        return best
+
+    @staticmethod
+    def floor_ahead(a_floor: float, v_floor_down: float, slope: float) -> tuple:
+        """``(a_f, slope, t_peak, t_end)``: the symmetric triangle through the present
+        deceleration ``a_floor`` [m/s^2] and ``slope`` [m/s^3] that removes the floor's
+        remaining downward speed ``v_floor_down`` [m/s] (falling linearly from the
+        present value when not rising; nothing once the floor has stopped)."""
+        a_f, v_f = max(a_floor, 0.0), max(v_floor_down, 0.0)
+        if a_f <= 0 or v_f <= 0:
+            return 0.0, 0.0, 0.0, 0.0
+        if slope > 0:
+            a_p = math.sqrt(slope * v_f + a_f * a_f / 2)
+            return a_f, slope, (a_p - a_f) / slope, (a_p - a_f) / slope + a_p / slope
+        return a_f, 0.0, 0.0, 2 * v_f / a_f
+
+    def load(self, stroke, rate, a_floor, v_floor_down, slope=0.0, cp=0.0, com=None) -> float:
+        """The load [N] at one update.  ``stroke``/``rate``: the seat's; ``com``: the
+        occupied seat's mean (stroke [m], rate [m/s]), default the seat's own;
+        ``slope`` the floor deceleration's rate [m/s^3]; ``cp`` the absorber's
+        viscous floor [N s/m]."""
+        com_stroke, com_rate = com if com is not None else (stroke, rate)
+        m_s = self.params()[4]
+        m_o = self.mass_kg - m_s
+        if m_o > 0:
+            d = (self.mass_kg * com_stroke - m_s * stroke) / m_o - stroke
+            w = (self.mass_kg * com_rate - m_s * rate) / m_o - rate
+        else:
+            d = w = 0.0
+        floor = self.floor_ahead(a_floor, v_floor_down, slope)
         remaining = max(self.target_m - stroke, 1e-9)
-        u0, a_f, v_f = max(rate, 0.0), max(a_floor, 0.0), max(v_floor_down, 0.0)
 
-        def phase(u, x, b, c, duration):
-            # rate u + b t + c t^2 over `duration`: stop at its first zero
-            roots = [r.real for r in np.roots([c, b, u]) if abs(r.imag) < 1e-12 and r.real > 0]
-            t_stop = min(roots) if roots else -1.0
-            if 0.0 <= t_stop <= duration:
-                return True, 0.0, x + u * t_stop + b * t_stop**2 / 2 + c * t_stop**3 / 3
-            t = duration
-            return False, u + b * t + c * t * t, x + u * t + b * t * t / 2 + c * t**3 / 3
+        def excess(load):
+            return self.predicted_stroke(load, rate, d, w, floor, cp) - remaining
 
-        def overshoot(decel: float) -> float:
-            u, x = u0, 0.0
-            if a_f > 0.0 and v_f > 0.0:
-                if slope > 0.0:
-                    a_p = math.sqrt(slope * v_f + 0.5 * a_f * a_f)
-                    stopped, u, x = phase(u, x, a_f - decel, 0.5 * slope, (a_p - a_f) / slope)
-                    if stopped:
-                        return x
-                    stopped, u, x = phase(u, x, a_p - decel, -0.5 * slope, a_p / slope)
-                else:
-                    fall = 2.0 * v_f / a_f
-                    stopped, u, x = phase(u, x, a_f - decel, -0.5 * a_f / fall, fall)
-                if stopped:
-                    return x
-            return x + (u * u / (2.0 * decel) if u > 0.0 else 0.0)
-
-        if overshoot(1e-9) <= remaining:
+        if excess(0.0) <= 0:
             return 0.0
-        if overshoot(2e4) > remaining:  # beyond ~2000 g: the kernel's bracket top
-            return min(self.mass_kg * 2e4, self.cap)
-        decel = brentq(lambda d: overshoot(d) - remaining, 1e-9, 2e4, xtol=1e-10, rtol=1e-12)
-        return min(self.mass_kg * decel, self.cap)
+        if excess(self.cap) > 0:
+            return self.cap
+        # bisection, not a faster root finder: with the occupant on the cushion the
+        # predicted stroke is not always monotonic in the load (a higher load holds
+        # the seat while the occupant loads the cushion, which pushes back later),
+        # and bisection then picks the same crossing as the kernel's
+        lo, hi = 0.0, self.cap
+        for _ in range(LOAD_BISECTIONS):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if excess(mid) > 0 else (lo, mid)
+        return hi
 
 
 CRASH_CONTROLLERS = ("passive", "constant-yield", "vlea", "vpea", "cla", "stroke-target")

@@ -342,10 +342,9 @@ CONSTANT_YIELD_N = 5900.0
 """Chapter 2 constant-yield case: 5.9 kN over 2.5 N s/mm (seat-physics.md 7)."""
 
 
-def build_crash_controller(
-    name: str, mass_kg: float, stroke_m: float, cla_z: float | None = None
-) -> Controller:
-    """A Chapter 3 law by name for an occupied seat of mass ``mass_kg``."""
+def build_crash_controller(name: str, seat: MreaSeat, cla_z: float | None = None) -> Controller:
+    """A Chapter 3 law (or the stroke-target law) by name for ``seat``."""
+    mass_kg = seat.seat_mass_kg
     if name == "passive":
         return Passive()
     if name == "constant-yield":
@@ -359,7 +358,7 @@ def build_crash_controller(
             raise ParameterError("the CLA law needs its gain Z (or let the tool tune it)")
         return Cla.for_mass(mass_kg, cla_z)
     if name == "stroke-target":
-        return StrokeTarget(mass_kg, STROKE_TARGET_FRACTION * stroke_m)
+        return stroke_target_for(seat)
     raise ParameterError(
         f"unknown crash control {name!r}; choose one of {', '.join(CRASH_CONTROLLERS)}"
     )
@@ -367,6 +366,21 @@ def build_crash_controller(
 
 STROKE_TARGET_FRACTION = 0.98
 """Stroke-target law aims at 98 % of the available stroke (a 2 % margin to the stop)."""
+
+
+def stroke_target_for(seat: MreaSeat, fraction: float = STROKE_TARGET_FRACTION) -> StrokeTarget:
+    """The stroke-target law for ``seat``: aimed at ``fraction`` of its stroke, with the
+    seat pan and cushion of its occupant model (one rigid mass for the lumped one)."""
+    if not 0 < fraction <= 1:
+        raise ParameterError(f"stroke-target fraction must be in (0, 1], got {fraction}")
+    body = seat.body
+    return StrokeTarget(
+        seat.seat_mass_kg,
+        fraction * seat.stroke_m,
+        seat_mass_kg=SEAT_STROKING_MASS_KG if seat.occupant_model == "biodynamic" else None,
+        cushion_n_per_m=body.k2c,
+        cushion_n_s_per_m=body.c2c,
+    )
 
 
 # --- running a drop -----------------------------------------------------------------
@@ -736,7 +750,7 @@ def run_crash_job(job: CrashJob) -> CrashResult:
         z = job.cla_z
         if job.control_name == "cla" and z is None:
             z = tune_cla_gain(seat, damper)
-        controller = build_crash_controller(job.control_name, seat.seat_mass_kg, job.stroke_m, z)
+        controller = build_crash_controller(job.control_name, seat, z)
         config = crash_config(seat, controller, damper, desc)
         if z is not None:
             config["cla_z"] = z

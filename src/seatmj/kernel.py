@@ -99,8 +99,10 @@ BIO_K3 = 73  # K3 polynomial a0, a1, a2 (73..75), below BIO_K3_LIMIT; BIO_K3_BEY
 BIO_K3_LIMIT, BIO_K3_BEYOND = 76, 77
 S_LUMBAR, S_STOP = 78, 79  # last lumbar load and end-stop force [N]
 LOGGED_DOF = 80  # dof whose constraint force (FLEA friction + limits) the log records
-S_COM_RATE = 81  # stroke-target observer: the occupied seat's mean stroking rate [m/s]
-S_AF_PREV = 82  # floor acceleration of the previous step [m/s^2] (its slope)
+# stroke-target law: observer of the occupied seat's mean stroke [m] and rate [m/s],
+# the floor acceleration [m/s^2] and time [s] of the last update, the next update
+# time [s] and the load held until then [N]
+S_COM_STROKE, S_COM_RATE, S_AF_PREV, S_T_PREV, S_NEXT, S_HOLD = 81, 82, 83, 84, 85, 86
 FLOOR_COEF = 96  # FLOOR_BODY: nbody masses [kg]; FLOOR_DOF: nv coefficients [kg]
 HEADER_SIZE = FLOOR_COEF
 DMP_FITS, DMP_MREA = 0, 1
@@ -250,8 +252,9 @@ def _mrea_yield_for_force(ud, force, v, th):
 
 
 @njit(cache=True, error_model="numpy")
-def _crash_load(ud, kind, stroke, rate, a_floor, v_floor_down, slope=0.0):
+def _crash_load(ud, kind, stroke, rate, a_floor, v_floor_down):
     """Desired stroking load [N] (>= 0) of a crash law; for CONSTANT_YIELD the yield.
+    (The stroke-target law keeps state: :func:`_stroke_target_update`.)
 
     ``stroke`` is the compression [m], ``rate`` its rate [m/s] (> 0 stroking),
     ``a_floor`` the floor's upward acceleration [m/s^2] (its deceleration) and
@@ -271,91 +274,173 @@ def _crash_load(ud, kind, stroke, rate, a_floor, v_floor_down, slope=0.0):
     if kind == CTL_CLA:
         speed = max(rate, ud[p + 2])
         return min(ud[p] * speed * speed, ud[p + 1])
-    if kind == CTL_STROKE_TARGET:
-        load = _stroke_target_load(ud[p], ud[p + 1], stroke, rate, a_floor, v_floor_down, slope)
-        return min(load, ud[p + 2])
     return 0.0
 
 
-@njit(cache=True, error_model="numpy")
-def _phase(u, x, b, c, duration):
-    """Advance ``u' = b + 2 c t`` (rate ``u + b t + c t^2``) over ``duration``.
+# --- the stroke-target law (seatmj's own "optimal energy absorber") -------------------
+#
+# Every update it predicts the rest of the drop with a two-mass model of the occupied
+# seat -- the seat pan (m_s) and the occupant (m_o = M - m_s) on the cushion (k_c,
+# c_c) -- and bisects for the constant absorber load that makes the seat's largest
+# further stroke equal the stroke left.  The floor's deceleration ahead is the
+# symmetric triangle through its present value and slope.  The absorber delivers the
+# larger of the load and its viscous floor Cp u while stroking and holds the seat
+# while the forces on it stay below the load.
 
-    Returns ``(stopped, u_end, x_end)``: if the rate reaches zero inside the
-    phase, ``stopped`` is True and ``x_end`` is the stroke there.
-    """
-    # first positive root of c t^2 + b t + u = 0 within (0, duration]
-    t_stop = -1.0
-    if c == 0.0:
-        if b < 0.0:
-            t_stop = -u / b
-    else:
-        disc = b * b - 4.0 * c * u
-        if disc >= 0.0:
-            r = math.sqrt(disc)
-            for root in ((-b - r) / (2.0 * c), (-b + r) / (2.0 * c)):
-                if root > 0.0 and (t_stop < 0.0 or root < t_stop):
-                    t_stop = root
-    if 0.0 <= t_stop <= duration:
-        return True, 0.0, x + u * t_stop + 0.5 * b * t_stop * t_stop + c * t_stop**3 / 3.0
-    t = duration
-    return False, u + b * t + c * t * t, x + u * t + 0.5 * b * t * t + c * t**3 / 3.0
+PREDICT_STEP_S = 5e-4
+"""Stroke-target predictor step [s] (RK4; the seat's viscous time m_s / Cp is 4.6 ms)."""
+PREDICT_STEPS = 600
+"""Stroke-target predictor horizon in steps (0.3 s: past every pulse and rebound)."""
+LOAD_BISECTIONS = 24
+"""Bisections of the stroke-target load on [0, cap]: cap / 2^24, below 1 N."""
 
 
 @njit(cache=True, error_model="numpy")
-def _relative_overshoot(decel, u, a_f, v_f, slope):
-    """Largest further stroke if the occupied seat decelerates at ``decel`` from now.
-
-    The floor's future deceleration follows a symmetric triangle through the
-    present state: rising at ``slope`` [m/s^3] (when > 0) to the peak
-    ``a_p = sqrt(slope v_f + a_f^2 / 2)`` that removes the remaining floor speed
-    ``v_f``, then falling at the same slope to zero; when not rising, falling
-    linearly from ``a_f`` to zero while removing ``v_f``.  ``u`` is the
-    stroking rate; the relative acceleration is ``a_floor(t) - D``.
-    """
-    if u < 0.0:
-        u = 0.0
-    x = 0.0
-    if a_f > 0.0 and v_f > 0.0:
-        if slope > 0.0:
-            a_p = math.sqrt(slope * v_f + 0.5 * a_f * a_f)
-            stopped, u, x = _phase(u, x, a_f - decel, 0.5 * slope, (a_p - a_f) / slope)
-            if stopped:
-                return x
-            fall = a_p / slope
-            stopped, u, x = _phase(u, x, a_p - decel, -0.5 * slope, fall)
-        else:
-            fall = 2.0 * v_f / a_f
-            stopped, u, x = _phase(u, x, a_f - decel, -0.5 * a_f / fall, fall)
-        if stopped:
-            return x
-    return x + (u * u / (2.0 * decel) if u > 0.0 else 0.0)
-
-
-@njit(cache=True, error_model="numpy")
-def _stroke_target_load(mass, target, stroke, rate, a_floor, v_floor_down, slope):
-    """Smallest constant deceleration that ends the relative motion at ``target`` stroke.
-
-    ``D`` is found by bisection on the predicted further stroke
-    (:func:`_relative_overshoot`, decreasing in ``D``); the load is ``M D``.
-    Zero when even no load would stop the motion in time.
-    """
-    remaining = target - stroke
-    u = max(rate, 0.0)
-    a_f = max(a_floor, 0.0)
-    v_f = max(v_floor_down, 0.0)
-    if remaining <= 0.0:
-        remaining = 1e-9
-    lo, hi = 0.0, 2e4  # [m/s^2], ~2000 g
-    if _relative_overshoot(1e-9, u, a_f, v_f, slope) <= remaining:
+def _floor_ahead(t, a_f, slope, t_peak, t_end):
+    """Predicted floor deceleration [m/s^2] ``t`` [s] from now (the triangle ahead)."""
+    if t >= t_end:
         return 0.0
-    for _ in range(60):
+    if t <= t_peak:
+        return a_f + slope * t
+    return (a_f + slope * t_peak) * (t_end - t) / (t_end - t_peak)
+
+
+@njit(cache=True, error_model="numpy")
+def _triangle_ahead(a_floor, v_floor_down, slope):
+    """``(a_f, slope, t_peak, t_end)`` of the floor pulse ahead.
+
+    Rising at ``slope`` [m/s^3] (when > 0) to the peak ``a_p = sqrt(slope v_f +
+    a_f^2 / 2)`` that removes the remaining floor speed ``v_f``, then falling at
+    the same slope; when not rising, falling linearly from ``a_f`` to zero while
+    removing ``v_f``; nothing ahead once the floor has stopped.
+    """
+    a_f, v_f = max(a_floor, 0.0), max(v_floor_down, 0.0)
+    if a_f <= 0.0 or v_f <= 0.0:
+        return 0.0, 0.0, 0.0, 0.0
+    if slope > 0.0:
+        a_p = math.sqrt(slope * v_f + 0.5 * a_f * a_f)
+        t_peak = (a_p - a_f) / slope
+        return a_f, slope, t_peak, t_peak + a_p / slope
+    return a_f, 0.0, 0.0, 2.0 * v_f / a_f
+
+
+@njit(cache=True, error_model="numpy")
+def _two_mass_accel(t, u, d, w, load, floor, model):
+    """Relative accelerations ``(du/dt, dw/dt)`` of the predicted occupied seat.
+
+    ``u`` seat stroking rate, ``d`` cushion compression (occupant stroke minus
+    seat stroke), ``w = dd/dt``; ``floor = (a_f, slope, t_peak, t_end)``,
+    ``model = (m_s, m_o, k_c, c_c, cp)``; ``m_o = 0``: no occupant (one mass).
+    """
+    m_s, m_o, k_c, c_c, cp = model
+    a = _floor_ahead(t, floor[0], floor[1], floor[2], floor[3])
+    f_c = max(k_c * d + c_c * w, 0.0) if (m_o > 0.0 and d > 0.0) else 0.0
+    if u > 0.0:
+        acc_s = a + (f_c - max(load, cp * u)) / m_s
+    else:  # at rest: the absorber holds the seat up to the load
+        drive = m_s * a + f_c
+        acc_s = (drive - load) / m_s if drive > load else 0.0
+    if m_o <= 0.0:
+        return acc_s, 0.0
+    return acc_s, a - f_c / m_o - acc_s
+
+
+@njit(cache=True, error_model="numpy")
+def _predicted_stroke(load, u, d, w, floor, model):
+    """Largest further seat stroke [m] with the absorber at ``load`` [N] from now.
+
+    RK4 over ``PREDICT_STEPS`` of ``PREDICT_STEP_S`` (the rate kept >= 0); it
+    ends early once the pulse is over, the seat has stopped and the cushion is
+    relaxing (the occupant moving away from the seat).
+    """
+    h = PREDICT_STEP_S
+    x, best, t = 0.0, 0.0, 0.0
+    for _ in range(PREDICT_STEPS):
+        a1, b1 = _two_mass_accel(t, u, d, w, load, floor, model)
+        u2, d2, w2 = max(u + 0.5 * h * a1, 0.0), d + 0.5 * h * w, w + 0.5 * h * b1
+        a2, b2 = _two_mass_accel(t + 0.5 * h, u2, d2, w2, load, floor, model)
+        u3, d3, w3 = max(u + 0.5 * h * a2, 0.0), d + 0.5 * h * w2, w + 0.5 * h * b2
+        a3, b3 = _two_mass_accel(t + 0.5 * h, u3, d3, w3, load, floor, model)
+        u4, d4, w4 = max(u + h * a3, 0.0), d + h * w3, w + h * b3
+        a4, b4 = _two_mass_accel(t + h, u4, d4, w4, load, floor, model)
+        x += h * (u + 2.0 * u2 + 2.0 * u3 + u4) / 6.0
+        u = max(u + h * (a1 + 2.0 * a2 + 2.0 * a3 + a4) / 6.0, 0.0)
+        d += h * (w + 2.0 * w2 + 2.0 * w3 + w4) / 6.0
+        w += h * (b1 + 2.0 * b2 + 2.0 * b3 + b4) / 6.0
+        t += h
+        best = max(best, x)
+        if t > floor[3] and u <= 0.0 and w <= 0.0:
+            break
+    return best
+
+
+@njit(cache=True, error_model="numpy")
+def stroke_target_load(
+    params, cp, stroke, rate, com_stroke, com_rate, a_floor, v_floor_down, slope
+):
+    """The stroke-target law at one update: the load [N] it asks for.
+
+    ``params = (M, target, cap, period, m_s, k_c, c_c)`` as
+    :meth:`seatmj.controllers.StrokeTarget.params`; ``cp`` the absorber's
+    viscous floor [N s/m]; ``stroke``/``rate`` the seat's, ``com_stroke``/
+    ``com_rate`` the occupied seat's mean (compression, [m], [m/s]);
+    ``slope`` the floor deceleration's rate [m/s^3].  Zero when the viscous
+    floor alone stops the seat in time, the cap when even the cap would not.
+    """
+    mass, target, cap = params[0], params[1], params[2]
+    m_s = min(params[4], mass)
+    m_o = mass - m_s
+    model = (m_s, m_o, params[5], params[6], cp)
+    if m_o > 0.0:  # the occupant's stroke and rate from the mean and the seat's
+        d = (mass * com_stroke - m_s * stroke) / m_o - stroke
+        w = (mass * com_rate - m_s * rate) / m_o - rate
+    else:
+        d, w = 0.0, 0.0
+    u = max(rate, 0.0)
+    floor = _triangle_ahead(a_floor, v_floor_down, slope)
+    remaining = max(target - stroke, 1e-9)
+    if _predicted_stroke(0.0, u, d, w, floor, model) <= remaining:
+        return 0.0
+    if _predicted_stroke(cap, u, d, w, floor, model) > remaining:
+        return cap
+    lo, hi = 0.0, cap
+    for _ in range(LOAD_BISECTIONS):
         mid = 0.5 * (lo + hi)
-        if _relative_overshoot(mid, u, a_f, v_f, slope) > remaining:
+        if _predicted_stroke(mid, u, d, w, floor, model) > remaining:
             lo = mid
         else:
             hi = mid
-    return mass * hi
+    return hi
+
+
+@njit(cache=True, error_model="numpy")
+def _stroke_target_update(ud, t, stroke, rate, a_floor, v_floor_down):
+    """The stroke-target law as a sampled controller: a new load every period.
+
+    The occupied seat's mean stroke and rate come from the observer
+    ``du/dt = a0 - F/M`` (floor acceleration and the absorber's own force:
+    the occupant's forces are internal to the occupied seat), integrated in
+    :func:`control_step`; the floor deceleration's slope is its change since
+    the last update.
+    """
+    p = CTL_P
+    if t >= ud[S_NEXT] - 0.5 * ud[DT]:
+        slope = (a_floor - ud[S_AF_PREV]) / (t - ud[S_T_PREV]) if t > ud[S_T_PREV] else 0.0
+        ud[S_AF_PREV], ud[S_T_PREV] = a_floor, t
+        params = (ud[p], ud[p + 1], ud[p + 2], ud[p + 3], ud[p + 4], ud[p + 5], ud[p + 6])
+        ud[S_HOLD] = stroke_target_load(
+            params,
+            ud[MREA_CP],
+            stroke,
+            rate,
+            ud[S_COM_STROKE],
+            ud[S_COM_RATE],
+            a_floor,
+            v_floor_down,
+            slope,
+        )
+        ud[S_NEXT] += ud[p + 3]
+    return ud[S_HOLD]
 
 
 @njit(cache=True, error_model="numpy")
@@ -456,14 +541,9 @@ def control_step(t, qpos, qvel, ctrl, qfrc_applied, xfrc_applied, ud, qfrc_const
         stroke = sign * qpos[int(ud[PISTON_QPOS])]
         rate = sign * v
         if kind == CTL_STROKE_TARGET:
-            # the law acts on the whole occupied seat's mean stroking rate, observed
-            # from what it measures: d(u_mean)/dt = a0 - F_stroke / M (the occupant's
-            # forces are internal to the occupied seat), or on the seat's own rate
-            # when the seat runs ahead (the cushion's stored energy driving it)
-            rate = max(ud[S_COM_RATE], rate)
-        slope = (a0 - ud[S_AF_PREV]) / ud[DT] if t > 0.0 else 0.0
-        ud[S_AF_PREV] = a0
-        load = _crash_load(ud, kind, stroke, rate, a0, -v0, slope)
+            load = _stroke_target_update(ud, t, stroke, rate, a0, -v0)
+        else:
+            load = _crash_load(ud, kind, stroke, rate, a0, -v0)
         if kind == CTL_CONSTANT_YIELD:
             current = min(max(load, 0.0), ud[I_MAX])
         else:
@@ -496,8 +576,9 @@ def control_step(t, qpos, qvel, ctrl, qfrc_applied, xfrc_applied, ud, qfrc_const
         lumbar = _biodynamic_forces(ud, qvel, qpos, qfrc_applied)
     ud[S_LUMBAR] = lumbar
     ud[S_STOP] = stop
-    if kind == CTL_STROKE_TARGET:
+    if kind == CTL_STROKE_TARGET:  # observer of the occupied seat's mean motion
         resisting = ud[STROKE_SIGN] * force + stop
+        ud[S_COM_STROKE] += ud[DT] * ud[S_COM_RATE]
         ud[S_COM_RATE] += ud[DT] * (a0 - resisting / ud[CTL_P])
 
     # 4. Coulomb friction of the seat
