@@ -684,9 +684,9 @@ def test_retrofit_flea_stroke_is_the_speed_gained_on_the_spring(occupant):
     strict=True,
     reason="contradicted by the physics: the dissertation asserts (never simulated) that "
     "the retrofit's FLEA strokes exactly as the unmodified seat's; the seat reaches the "
-    "handover stop at 2-3 m/s, so it strokes 60-3700 % more (50th male: 79 vs 30 mm minor, "
-    "208 vs 125 mm medium), as the one-dimensional references above also say; see "
-    "experiments/README.md",
+    "handover stop at 2.1-3.6 m/s, so it strokes 1.5-18x as far wherever it stays off the "
+    "end stop (50th male: 79 vs 30 mm minor, 208 vs 125 mm medium), as the one-dimensional "
+    "references above also say; see experiments/README.md",
 )
 def test_retrofit_strokes_like_the_unmodified_seat():
     """Issue 4, item 8, as written: stroke and peak load factor within 5 % on all nine
