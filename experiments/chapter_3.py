@@ -4,7 +4,7 @@ Cases: passive viscous and constant yield (5.9 kN + 2.5 N s/mm, 95th male,
 severe); VLEA and VPEA for the three occupants at tau 0, 10 and 20 ms; CLA
 for the 50th male at the three crash levels at tau 0, 10, 20 ms; CLA mixed
 (95th minor, 50th medium, 5th severe); the stroke-targeting law for all nine
-occupant x level pairs.  Writes ``chapter_3.json`` keyed
+occupant x level pairs at tau 0, 10 and 20 ms.  Writes ``chapter_3.json`` keyed
 ``<control>_<occupant>_<pulse>_tau<ms>`` and the figures into ``--out``; prints
 the published values beside seatmj's.
 
@@ -39,7 +39,7 @@ def cases(cla_z: float) -> list[tuple[str, str, str, int]]:
     out += [(law, o, "severe", t) for law in ("vlea", "vpea") for o in OCCUPANTS for t in TAUS_MS]
     out += [("cla", "50m", p, t) for p in PULSES for t in TAUS_MS]
     out += [("cla", o, p, 0) for o, p in (("95m", "minor"), ("5f", "severe"))]
-    out += [("stroke-target", o, p, 0) for o in OCCUPANTS for p in PULSES]
+    out += [("stroke-target", o, p, t) for t in TAUS_MS for o in OCCUPANTS for p in PULSES]
     return out
 
 

@@ -177,7 +177,8 @@ def biodynamic_reference(body_mass, pulse, law, mrea, stroke_m=0.292):
             slope = (a0 - a_prev) / (t - t_prev) if t > t_prev else 0.0
             a_prev, t_prev = a0, t
             com = (-np.dot(m, z) / m.sum(), -np.dot(m, w) / m.sum())
-            held = law.load(-z[0], -w[0], a0, -v_floor, slope, mrea.cp, com)
+            f_now = abs(y[10]) if tau > 0 else 0.0  # the MREA's lagged load now
+            held = law.load(-z[0], -w[0], a0, -v_floor, slope, mrea.cp, com, tau, f_now)
             t_next = min(t + law.period_s, t_end)
             sol = solve_ivp(lambda tt, yy, h=held: rhs(tt, yy, h)[0], (t, t_next), y, **options)
             assert sol.success
@@ -290,8 +291,10 @@ def test_compiled_stroke_target_law_equals_the_python_law():
         x, u = rng.uniform(0, 0.28), rng.uniform(0, 8)
         com = (x + rng.uniform(0, 0.3), u + rng.uniform(-3, 4))
         a, vf, slope = rng.uniform(0, 500), rng.uniform(0, 13), rng.uniform(-2e4, 2e4)
-        fast = kernel.stroke_target_load(law.params(), cp, x, u, *com, a, vf, slope)
-        assert fast == pytest.approx(law.load(x, u, a, vf, slope, cp, com), rel=1e-9)
+        tau, f_now = rng.choice([0.0, 0.01, 0.02]), rng.uniform(0, law.cap)
+        fast = kernel.stroke_target_load(law.params(), cp, tau, f_now, x, u, *com, a, vf, slope)
+        twin = law.load(x, u, a, vf, slope, cp, com, tau, f_now)
+        assert fast == pytest.approx(twin, rel=1e-9)
         loads.append(fast)
         if 0 < fast < law.cap:
             m_s = law.params()[4]
@@ -300,8 +303,8 @@ def test_compiled_stroke_target_law_equals_the_python_law():
             w = (law.mass_kg * com[1] - m_s * u) / m_o - u
             floor = law.floor_ahead(a, vf, slope)
             left = law.target_m - x
-            assert law.predicted_stroke(fast, u, d, w, floor, cp) <= left
-            assert law.predicted_stroke(fast - 1.0, u, d, w, floor, cp) > left
+            assert law.predicted_stroke(fast, u, d, w, floor, cp, tau, f_now) <= left
+            assert law.predicted_stroke(fast - 1.0, u, d, w, floor, cp, tau, f_now) > left
     assert 0 < np.count_nonzero(np.array(loads) < law.cap) < len(loads)  # both regimes
 
 
@@ -466,12 +469,30 @@ def _open_stroke(seat, pulse):
     return min(seat.stroke_m, passive)
 
 
+@pytest.mark.parametrize("occupant, pulse_name", PAIRS)
+def test_stroke_target_with_a_20_ms_lag(occupant, pulse_name):
+    """Beyond the issue (which asks tau = 0): the law's prediction carries the MREA's
+    lag, so with tau = 20 ms it still never bottoms, stays within 2 % of VLEA's peak
+    load factor (with the same lag) and uses at least 90 % of the open stroke
+    (measured 94.8-100 %; the lag costs a little of the 2 % margin's worth)."""
+    seat = MreaSeat(occupant)
+    pulse = crash_pulse(pulse_name)
+    mrea = MREA(tau_s=0.02)
+    r = run_crash(seat.build(), pulse, stroke_target_for(seat), mrea).summary
+    vlea = run_crash(seat.build(), pulse, Vlea.for_mass(seat.seat_mass_kg), mrea).summary
+    passive = run_crash(seat.build(), pulse, Passive(), mrea).summary["stroke_used_m"]
+    assert not r["bottomed_out"]
+    assert r["stroke_used_m"] >= 0.90 * min(seat.stroke_m, passive)
+    assert r["peak_load_factor_g"] <= 1.02 * vlea["peak_load_factor_g"]
+
+
 # --- the stroke-target law's predictor ---------------------------------------
 
 
-def _two_mass_reference(law, load, u, d, w, floor, cp):
+def _two_mass_reference(law, asked, u, d, w, floor, cp, tau, f_now):
     """The law's two-mass prediction integrated by scipy (RK45, 20 us steps): the
-    largest further seat stroke with the absorber at ``load``."""
+    largest further seat stroke with the absorber asked for ``asked``, its force
+    lagging from ``f_now`` with ``tau``."""
     m_s = law.params()[4]
     m_o = law.mass_kg - m_s
     a_f, slope, t_peak, t_end = floor
@@ -487,6 +508,7 @@ def _two_mass_reference(law, load, u, d, w, floor, cp):
 
     def rhs(t, y):
         _, u, d, w = y
+        load = asked + (f_now - asked) * math.exp(-t / tau) if tau > 0 else asked
         a = a_floor(t)
         f_c = max(law.cushion_n_per_m * d + law.cushion_n_s_per_m * w, 0.0) if d > 0 else 0.0
         if u > 0:
@@ -500,16 +522,18 @@ def _two_mass_reference(law, load, u, d, w, floor, cp):
 
 
 @pytest.mark.parametrize(
-    "load, rate, compression, compression_rate, a_floor, v_floor_down, slope",
+    "load, rate, compression, compression_rate, a_floor, v_floor_down, slope, tau, f_now",
     [
-        (6000.0, 0.0, 0.0, 0.0, 100.0, 12.0, 2e4),  # early, floor rising
-        (9000.0, 2.0, 0.15, 3.0, 300.0, 5.0, -1e4),  # floor falling, cushion loading
-        (4000.0, 4.0, 0.25, -1.0, 0.0, 0.0, 0.0),  # after the pulse, cushion relaxing
-        (0.0, 1.0, 0.05, 1.0, 50.0, 3.0, 0.0),  # unpowered
+        (6000.0, 0.0, 0.0, 0.0, 100.0, 12.0, 2e4, 0.0, 0.0),  # early, floor rising
+        (9000.0, 2.0, 0.15, 3.0, 300.0, 5.0, -1e4, 0.0, 0.0),  # floor falling, cushion loading
+        (4000.0, 4.0, 0.25, -1.0, 0.0, 0.0, 0.0, 0.0, 0.0),  # after the pulse, cushion relaxing
+        (0.0, 1.0, 0.05, 1.0, 50.0, 3.0, 0.0, 0.0, 0.0),  # unpowered
+        (9000.0, 3.0, 0.2, 1.0, 200.0, 4.0, -1e4, 0.02, 4000.0),  # lag 20 ms, load rising
+        (2000.0, 4.0, 0.1, 2.0, 0.0, 0.0, 0.0, 0.01, 9000.0),  # lag 10 ms, load falling
     ],
 )
 def test_stroke_target_prediction_matches_scipy(
-    load, rate, compression, compression_rate, a_floor, v_floor_down, slope
+    load, rate, compression, compression_rate, a_floor, v_floor_down, slope, tau, f_now
 ):
     """The compiled predictor and its readable twin agree to rounding, and both match
     scipy's integration of the same two-mass model within 0.2 mm (RK4 at 0.5 ms
@@ -520,11 +544,13 @@ def test_stroke_target_prediction_matches_scipy(
     cp = MREA().cp
     floor = kernel._triangle_ahead(a_floor, v_floor_down, slope)
     assert floor == pytest.approx(law.floor_ahead(a_floor, v_floor_down, slope))
-    model = (law.params()[4], law.mass_kg - law.params()[4], *law.params()[5:7], cp)
-    fast = kernel._predicted_stroke(load, rate, compression, compression_rate, floor, model)
-    twin = law.predicted_stroke(load, rate, compression, compression_rate, floor, cp)
+    m_s = law.params()[4]
+    model = (m_s, law.mass_kg - m_s, *law.params()[5:7], cp, f_now, tau)
+    state = (rate, compression, compression_rate, floor)
+    fast = kernel._predicted_stroke(load, *state, model)
+    twin = law.predicted_stroke(load, *state, cp, tau, f_now)
     assert fast == pytest.approx(twin, rel=1e-12)
-    ref = _two_mass_reference(law, load, rate, compression, compression_rate, floor, cp)
+    ref = _two_mass_reference(law, load, *state, cp, tau, f_now)
     assert fast == pytest.approx(ref, abs=2e-4)
 
 
@@ -551,7 +577,9 @@ def test_stroke_target_one_mass_after_the_pulse_is_constant_deceleration():
     law = StrokeTarget(80.0, 0.29, cap_n=1e6)  # no seat pan model: one mass
     for u, stroke in ((3.0, 0.1), (5.0, 0.05), (1.0, 0.25)):
         expected = 80.0 * u * u / (2 * (0.29 - stroke))
-        fast = kernel.stroke_target_load(law.params(), 0.0, stroke, u, stroke, u, 0.0, 0.0, 0.0)
+        fast = kernel.stroke_target_load(
+            law.params(), 0.0, 0.0, 0.0, stroke, u, stroke, u, 0.0, 0.0, 0.0
+        )
         assert fast == pytest.approx(expected, rel=1e-3)
         assert law.load(stroke, u, 0.0, 0.0) == pytest.approx(expected, rel=1e-3)
 

@@ -367,7 +367,8 @@ class StrokeTarget(CrashLaw):
     occupied seat's mean motion, observed as ``du/dt = a0 - F/M`` from the
     floor and the absorber's own force.  The absorber is modelled as it is:
     the larger of the load and its viscous floor ``Cp u`` while stroking,
-    holding the seat while the forces on it stay below the load.  The load is
+    holding the seat while the forces on it stay below the load, its force
+    reaching the load through its lag (Eq. 3.3) from where it is.  The load is
     found by bisection and held until the next update.
 
     Attributes:
@@ -428,11 +429,15 @@ class StrokeTarget(CrashLaw):
             "the stroke-target law keeps an observer's state; it runs in the compiled kernel"
         )
 
-    def predicted_stroke(self, load, rate, compression, compression_rate, floor, cp) -> float:
-        """Largest further seat stroke [m] with the absorber at ``load`` [N] from now
-        (the readable twin of ``kernel._predicted_stroke``).  ``compression`` is the
-        occupant's stroke minus the seat's [m]; ``floor = (a_f, slope, t_peak, t_end)``
-        the pulse ahead [m/s^2, m/s^3, s, s]."""
+    def predicted_stroke(
+        self, load, rate, compression, compression_rate, floor, cp, tau=0.0, f_now=0.0
+    ) -> float:
+        """Largest further seat stroke [m] with the absorber asked for ``load`` [N] from
+        now (the readable twin of ``kernel._predicted_stroke``).  ``compression`` is
+        the occupant's stroke minus the seat's [m]; ``floor = (a_f, slope, t_peak,
+        t_end)`` the pulse ahead [m/s^2, m/s^3, s, s]; with a lag ``tau`` [s] the
+        absorber's force moves from its present ``f_now`` [N] to the load."""
+        asked = load
         m_s = self.params()[4]
         m_o = self.mass_kg - m_s
         k_c, c_c = self.cushion_n_per_m, self.cushion_n_s_per_m
@@ -446,6 +451,7 @@ class StrokeTarget(CrashLaw):
             return (a_f + slope * t_peak) * (t_end - t) / (t_end - t_peak)
 
         def accel(t, u, d, w):
+            load = asked + (f_now - asked) * math.exp(-t / tau) if tau > 0 else asked
             a = floor_at(t)
             f_c = max(k_c * d + c_c * w, 0.0) if (m_o > 0 and d > 0) else 0.0
             if u > 0:
@@ -490,11 +496,13 @@ class StrokeTarget(CrashLaw):
             return a_f, slope, (a_p - a_f) / slope, (a_p - a_f) / slope + a_p / slope
         return a_f, 0.0, 0.0, 2 * v_f / a_f
 
-    def load(self, stroke, rate, a_floor, v_floor_down, slope=0.0, cp=0.0, com=None) -> float:
+    def load(
+        self, stroke, rate, a_floor, v_floor_down, slope=0.0, cp=0.0, com=None, tau=0.0, f_now=0.0
+    ) -> float:
         """The load [N] at one update.  ``stroke``/``rate``: the seat's; ``com``: the
         occupied seat's mean (stroke [m], rate [m/s]), default the seat's own;
         ``slope`` the floor deceleration's rate [m/s^3]; ``cp`` the absorber's
-        viscous floor [N s/m]."""
+        viscous floor [N s/m], ``tau`` its lag [s], ``f_now`` its present load [N]."""
         com_stroke, com_rate = com if com is not None else (stroke, rate)
         m_s = self.params()[4]
         m_o = self.mass_kg - m_s
@@ -507,7 +515,7 @@ class StrokeTarget(CrashLaw):
         remaining = max(self.target_m - stroke, 1e-9)
 
         def excess(load):
-            return self.predicted_stroke(load, rate, d, w, floor, cp) - remaining
+            return self.predicted_stroke(load, rate, d, w, floor, cp, tau, f_now) - remaining
 
         if excess(0.0) <= 0:
             return 0.0

@@ -103,6 +103,7 @@ LOGGED_DOF = 80  # dof whose constraint force (FLEA friction + limits) the log r
 # the floor acceleration [m/s^2] and time [s] of the last update, the next update
 # time [s] and the load held until then [N]
 S_COM_STROKE, S_COM_RATE, S_AF_PREV, S_T_PREV, S_NEXT, S_HOLD = 81, 82, 83, 84, 85, 86
+MREA_TAU = 87  # the MREA's lag tau [s] (Eq. 3.3), for the stroke-target law's prediction
 FLOOR_COEF = 96  # FLOOR_BODY: nbody masses [kg]; FLOOR_DOF: nv coefficients [kg]
 HEADER_SIZE = FLOOR_COEF
 DMP_FITS, DMP_MREA = 0, 1
@@ -285,7 +286,8 @@ def _crash_load(ud, kind, stroke, rate, a_floor, v_floor_down):
 # further stroke equal the stroke left.  The floor's deceleration ahead is the
 # symmetric triangle through its present value and slope.  The absorber delivers the
 # larger of the load and its viscous floor Cp u while stroking and holds the seat
-# while the forces on it stay below the load.
+# while the forces on it stay below the load; with a lag tau (Eq. 3.3) its force
+# moves from the present lagged value to the load as exp(-t / tau).
 
 PREDICT_STEP_S = 5e-4
 """Stroke-target predictor step [s] (RK4; the seat's viscous time m_s / Cp is 4.6 ms)."""
@@ -330,9 +332,12 @@ def _two_mass_accel(t, u, d, w, load, floor, model):
 
     ``u`` seat stroking rate, ``d`` cushion compression (occupant stroke minus
     seat stroke), ``w = dd/dt``; ``floor = (a_f, slope, t_peak, t_end)``,
-    ``model = (m_s, m_o, k_c, c_c, cp)``; ``m_o = 0``: no occupant (one mass).
+    ``model = (m_s, m_o, k_c, c_c, cp, f_now, tau)``; ``m_o = 0``: no occupant
+    (one mass); ``f_now`` the absorber's present lagged load [N].
     """
-    m_s, m_o, k_c, c_c, cp = model
+    m_s, m_o, k_c, c_c, cp, f_now, tau = model
+    if tau > 0.0:
+        load = load + (f_now - load) * math.exp(-t / tau)
     a = _floor_ahead(t, floor[0], floor[1], floor[2], floor[3])
     f_c = max(k_c * d + c_c * w, 0.0) if (m_o > 0.0 and d > 0.0) else 0.0
     if u > 0.0:
@@ -376,13 +381,14 @@ def _predicted_stroke(load, u, d, w, floor, model):
 
 @njit(cache=True, error_model="numpy")
 def stroke_target_load(
-    params, cp, stroke, rate, com_stroke, com_rate, a_floor, v_floor_down, slope
+    params, cp, tau, f_now, stroke, rate, com_stroke, com_rate, a_floor, v_floor_down, slope
 ):
     """The stroke-target law at one update: the load [N] it asks for.
 
     ``params = (M, target, cap, period, m_s, k_c, c_c)`` as
     :meth:`seatmj.controllers.StrokeTarget.params`; ``cp`` the absorber's
-    viscous floor [N s/m]; ``stroke``/``rate`` the seat's, ``com_stroke``/
+    viscous floor [N s/m], ``tau`` its lag [s] and ``f_now`` its present
+    (lagged) load [N]; ``stroke``/``rate`` the seat's, ``com_stroke``/
     ``com_rate`` the occupied seat's mean (compression, [m], [m/s]);
     ``slope`` the floor deceleration's rate [m/s^3].  Zero when the viscous
     floor alone stops the seat in time, the cap when even the cap would not.
@@ -390,7 +396,7 @@ def stroke_target_load(
     mass, target, cap = params[0], params[1], params[2]
     m_s = min(params[4], mass)
     m_o = mass - m_s
-    model = (m_s, m_o, params[5], params[6], cp)
+    model = (m_s, m_o, params[5], params[6], cp, f_now, tau)
     if m_o > 0.0:  # the occupant's stroke and rate from the mean and the seat's
         d = (mass * com_stroke - m_s * stroke) / m_o - stroke
         w = (mass * com_rate - m_s * rate) / m_o - rate
@@ -431,6 +437,8 @@ def _stroke_target_update(ud, t, stroke, rate, a_floor, v_floor_down):
         ud[S_HOLD] = stroke_target_load(
             params,
             ud[MREA_CP],
+            ud[MREA_TAU],
+            abs(ud[S_FILT]),
             stroke,
             rate,
             ud[S_COM_STROKE],
@@ -870,6 +878,7 @@ def encode(
     if isinstance(damper, MREA):
         ud[DMP_KIND] = DMP_MREA
         ud[MREA_CP] = damper.cp
+        ud[MREA_TAU] = damper.tau_s
         ud[V_EPS], ud[I_MAX] = damper.v_eps, min(damper.fy_max_n, 1e30)
     else:
         n = damper.n_dampers
