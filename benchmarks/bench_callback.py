@@ -3,9 +3,10 @@
 Prints, measured in one run with interleaved repeats (medians), the cost per
 step of a bare ``mj_step`` and of a step with each controller's compiled
 callback installed (floor frame, law, damper inverse and step log included),
-the plain-Python reference, and the ratios.  Target: skyhook <= 1.10x bare.
+the plain-Python reference, and the ratios.  Target: skyhook <= 1.10x bare,
+judged on the median of the per-repeat (back-to-back) ratios.
 
-    python benchmarks/bench_callback.py [--steps 200000] [--repeats 7]
+    python benchmarks/bench_callback.py [--steps 200000] [--repeats 21]
 """
 
 from __future__ import annotations
@@ -29,7 +30,7 @@ from seatmj.simulation import FRICTION_WIDTH_M_PER_S
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--steps", type=int, default=200_000)
-    ap.add_argument("--repeats", type=int, default=11)
+    ap.add_argument("--repeats", type=int, default=21)
     args = ap.parse_args()
 
     plant = SdofSeat.for_occupant("50m").build()
@@ -110,8 +111,15 @@ def main() -> None:
         print(
             f"{name:28s} {1e6 * med / args.steps:9.3f} {med / base:7.3f} {min(ts) / base_min:16.3f}"
         )
-    sky = statistics.median(times["compiled skyhook"]) / base
-    print(f"skyhook / bare = {sky:.3f} (target <= 1.10): {'PASS' if sky <= 1.10 else 'FAIL'}")
+    # the verdict: the median of the per-repeat ratios (skyhook and bare are timed
+    # back to back in each repeat, so slow drifts of the machine cancel)
+    paired = [s / b for s, b in zip(times["compiled skyhook"], times["bare mj_step"], strict=True)]
+    sky = statistics.median(paired)
+    print(
+        f"skyhook / bare, median of paired repeats = {sky:.3f} "
+        f"(spread {min(paired):.3f}-{max(paired):.3f}; target <= 1.10): "
+        f"{'PASS' if sky <= 1.10 else 'FAIL'}"
+    )
 
 
 if __name__ == "__main__":
