@@ -349,8 +349,12 @@ prediction is the costly part of a step; the held load changes by a fraction of
 a percent per period, and the MREA's own response (Eq. 3.3) is milliseconds."""
 CUSHION_N_PER_M, CUSHION_N_S_PER_M = 37.7e3, 159.0
 """The seat cushion of the biodynamic occupant (Table 1.1, K2c and C2c)."""
-# as kernel.PREDICT_STEP_S, kernel.PREDICT_STEPS, kernel.LOAD_BISECTIONS
-PREDICT_STEP_S, PREDICT_STEPS, LOAD_BISECTIONS = 5e-4, 600, 24
+PREDICT_STEP_S = 5e-4
+"""Stroke-target predictor step [s] (RK4; the seat's viscous time m_s / Cp is 4.6 ms)."""
+PREDICT_STEPS = 600
+"""Stroke-target predictor horizon in steps (0.3 s: past every pulse and rebound)."""
+LOAD_BISECTIONS = 24
+"""Bisections of the stroke-target load on [0, cap]: cap / 2^24, below 1 N."""
 
 
 @dataclass(frozen=True)

@@ -53,6 +53,9 @@ from .controllers import (
     CTL_STROKE_TARGET,
     CTL_VLEA,
     CTL_VPEA,
+    LOAD_BISECTIONS,
+    PREDICT_STEP_S,
+    PREDICT_STEPS,
     ControlInputs,
     Controller,
 )
@@ -289,12 +292,8 @@ def _crash_load(ud, kind, stroke, rate, a_floor, v_floor_down):
 # while the forces on it stay below the load; with a lag tau (Eq. 3.3) its force
 # moves from the present lagged value to the load as exp(-t / tau).
 
-PREDICT_STEP_S = 5e-4
-"""Stroke-target predictor step [s] (RK4; the seat's viscous time m_s / Cp is 4.6 ms)."""
-PREDICT_STEPS = 600
-"""Stroke-target predictor horizon in steps (0.3 s: past every pulse and rebound)."""
-LOAD_BISECTIONS = 24
-"""Bisections of the stroke-target load on [0, cap]: cap / 2^24, below 1 N."""
+# (PREDICT_STEP_S, PREDICT_STEPS and LOAD_BISECTIONS are seatmj.controllers', shared
+# with the readable twin StrokeTarget.load.)
 
 
 @njit(cache=True, error_model="numpy")
