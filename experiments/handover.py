@@ -60,16 +60,22 @@ def main() -> int:
     elapsed = time.perf_counter() - t0
 
     print(
-        f"{'case':26s} {'stroke mm':>9s} {'bottom':>6s} {'load g':>8s} {'handover ms':>11s} {'at floor g':>10s}"
+        f"{'case':26s} {'stroke mm':>9s} {'bottom':>6s} {'load g':>8s} {'handover ms':>11s} "
+        f"{'at floor g':>10s} {'at m/s':>6s}"
     )
     for (seat, occ, pulse), r in results.items():
         s = r.summary
         ht = "-" if s["handover_time_s"] is None else f"{1e3 * s['handover_time_s']:.1f}"
         hg = "-" if s["handover_floor_accel_g"] is None else f"{s['handover_floor_accel_g']:.2f}"
+        hv = "-" if s["handover_speed_m_s"] is None else f"{s['handover_speed_m_s']:.2f}"
         print(
             f"{seat + '_' + occ + '_' + pulse:26s} {1e3 * s['stroke_used_m']:9.1f} {s['bottomed_out']!s:>6s} "
-            f"{s['peak_load_factor_g']:8.2f} {ht:>11s} {hg:>10s}"
+            f"{s['peak_load_factor_g']:8.2f} {ht:>11s} {hg:>10s} {hv:>6s}"
         )
+    print(
+        "The caps reach the column tops at the speed the seat gained on the soft spring;"
+        "\nthe FLEA absorbs that too, so the retrofit strokes more than the unmodified seat."
+    )
     print("\nQuasi-static handover (published design: the caps bottom at a 2 g floor input):")
     for occ in OCCUPANTS:
         print(

@@ -414,6 +414,7 @@ def test_crash_cli_writes_the_contract(tmp_path):
         "rms_tracking_error",
         "handover_time_s",
         "handover_floor_accel_g",
+        "handover_speed_m_s",
         "injury_risk",
         "stats",
         "config",
@@ -679,19 +680,22 @@ def _sh60_drop(variant, occupant, pulse_name):
 @pytest.mark.parametrize("occupant, pulse_name", PAIRS)
 def test_spring_caps_bottom_when_the_lumped_spring_model_says(occupant, pulse_name):
     """Under a crash pulse the caps bottom when the occupied seat on the spring has
-    travelled the handover gap: time within 1.5 ms and floor acceleration within 5 %
-    of the one-dimensional reference (the multibody seat adds rocking, rollers and
-    the cushion; measured: 0.2-1.0 ms later, 1.2-3.2 % higher)."""
-    t_h, _, a_h = lumped_handover(occupant, crash_pulse(pulse_name))
+    travelled the handover gap: time within 1.5 ms, floor acceleration within 5 %
+    and the caps' arrival speed within 10 % of the one-dimensional reference (the
+    multibody seat adds rocking, rollers, the occupant on the cushion and a stop
+    that is a stiff but soft-edged constraint; measured: 0.2-1.0 ms later, 1.2-3.2 %
+    higher, 5-7 % slower)."""
+    t_h, v_h, a_h = lumped_handover(occupant, crash_pulse(pulse_name))
     r = _sh60_drop("retrofit", occupant, pulse_name)
     assert r["handover_time_s"] == pytest.approx(t_h, abs=1.5e-3)
     assert r["handover_floor_accel_g"] * G == pytest.approx(a_h, rel=0.05)
+    assert r["handover_speed_m_s"] == pytest.approx(v_h, rel=0.10)
 
 
 @pytest.mark.parametrize("occupant", ["5f", "50m", "95m"])
 def test_retrofit_flea_stroke_is_the_speed_gained_on_the_spring(occupant):
     """Why the retrofit strokes more than the unmodified seat: the seat reaches the
-    handover stop at 2-3 m/s relative to the floor (22 mm of soft travel against a
+    handover stop at 1.9-3.3 m/s relative to the floor (22 mm of soft travel against a
     pulse rising at ~1,000 g/s), and the FLEA must also absorb that.  On the
     medium pulse (no bottoming) the multibody retrofit's FLEA stroke is the
     one-dimensional reference's within 6 % (measured 0.2-2.9 % below), and both
@@ -712,7 +716,7 @@ def test_retrofit_flea_stroke_is_the_speed_gained_on_the_spring(occupant):
     strict=True,
     reason="contradicted by the physics: the dissertation asserts (never simulated) that "
     "the retrofit's FLEA strokes exactly as the unmodified seat's; the seat reaches the "
-    "handover stop at 2.1-3.6 m/s, so it strokes 1.5-18x as far wherever it stays off the "
+    "handover stop at 1.9-3.3 m/s, so it strokes 1.5-18x as far wherever it stays off the "
     "end stop (50th male: 79 vs 30 mm minor, 208 vs 125 mm medium), as the one-dimensional "
     "references above also say; see experiments/README.md",
 )

@@ -181,6 +181,7 @@ def _cmd_crash(args) -> int:
             "peak_load_factor_g",
             "peak_lumbar_load_n",
             "handover_floor_accel_g",
+            "handover_speed_m_s",
             "injury_risk",
         ):
             print(f"{key:24s} {result.summary[key]}")

@@ -523,6 +523,7 @@ def _sh60_series(plant: Plant, trace: Trace) -> dict[str, np.ndarray]:
         cap = m.joint("suspension_stroke")
         q = trace.qpos[:, cap.qposadr[0]]
         series["spring_cap_travel_m"] = -(q - plant.qpos0[cap.qposadr[0]])
+        series["spring_cap_rate_m_s"] = -trace.qvel[:, cap.dofadr[0]]
         series["spring_cap_bottomed"] = (q <= m.jnt_range[cap.id][0] + HANDOVER_TOLERANCE_M).astype(
             float
         )
@@ -555,6 +556,7 @@ def summarize(plant: Plant, s: dict[str, np.ndarray], controller: Controller, pu
         "rms_tracking_error": None,
         "handover_time_s": None,
         "handover_floor_accel_g": None,
+        "handover_speed_m_s": None,
         "injury_risk": injury_risk(load_factor),
         "effective_seat_mass_kg": mass,
         "pulse": {
@@ -568,6 +570,8 @@ def summarize(plant: Plant, s: dict[str, np.ndarray], controller: Controller, pu
         if hit.size:
             summary["handover_time_s"] = float(s["time_s"][hit[0]])
             summary["handover_floor_accel_g"] = float(s["floor_accel_m_s2"][hit[0]] / G)
+            # the caps' speed towards the column tops as they arrive (the step before)
+            summary["handover_speed_m_s"] = float(s["spring_cap_rate_m_s"][max(hit[0] - 1, 0)])
     if controller.name in ("vlea", "vpea", "cla", "stroke-target"):
         window = s["stroke_rate_m_s"] > 0.05  # stroking
         want = s["desired_force_n"][window]
