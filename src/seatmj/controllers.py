@@ -429,8 +429,8 @@ class StrokeTarget(CrashLaw):
         )
 
     def command(self, inputs: ControlInputs) -> tuple[float, float]:
-        raise NotImplementedError(
-            "the stroke-target law keeps an observer's state; it runs in the compiled kernel"
+        raise ParameterError(
+            "the stroke-target law keeps an observer's state; it runs in the compiled kernel only"
         )
 
     def predicted_stroke(
@@ -467,7 +467,7 @@ class StrokeTarget(CrashLaw):
 
         h = PREDICT_STEP_S
         u, d, w = max(rate, 0.0), compression, compression_rate
-        x = best = t = 0.0
+        x = t = 0.0  # x never decreases (u >= 0): its last value is its largest
         for _ in range(PREDICT_STEPS):
             a1, b1 = accel(t, u, d, w)
             u2, d2, w2 = max(u + h / 2 * a1, 0.0), d + h / 2 * w, w + h / 2 * b1
@@ -481,10 +481,9 @@ class StrokeTarget(CrashLaw):
             d += h * (w + 2 * w2 + 2 * w3 + w4) / 6
             w += h * (b1 + 2 * b2 + 2 * b3 + b4) / 6
             t += h
-            best = max(best, x)
             if t > t_end and u <= 0 and w <= 0:
                 break
-        return best
+        return x
 
     @staticmethod
     def floor_ahead(a_floor: float, v_floor_down: float, slope: float) -> tuple:

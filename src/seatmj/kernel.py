@@ -358,7 +358,7 @@ def _predicted_stroke(load, u, d, w, floor, model):
     relaxing (the occupant moving away from the seat).
     """
     h = PREDICT_STEP_S
-    x, best, t = 0.0, 0.0, 0.0
+    x, t = 0.0, 0.0  # x never decreases (u >= 0): its last value is its largest
     for _ in range(PREDICT_STEPS):
         a1, b1 = _two_mass_accel(t, u, d, w, load, floor, model)
         u2, d2, w2 = max(u + 0.5 * h * a1, 0.0), d + 0.5 * h * w, w + 0.5 * h * b1
@@ -372,10 +372,9 @@ def _predicted_stroke(load, u, d, w, floor, model):
         d += h * (w + 2.0 * w2 + 2.0 * w3 + w4) / 6.0
         w += h * (b1 + 2.0 * b2 + 2.0 * b3 + b4) / 6.0
         t += h
-        best = max(best, x)
         if t > floor[3] and u <= 0.0 and w <= 0.0:
             break
-    return best
+    return x
 
 
 @njit(cache=True, error_model="numpy")
