@@ -23,6 +23,7 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 from .errors import ParameterError
+from .occupants import CUSHION_N_PER_M, CUSHION_N_S_PER_M
 from .units import G
 
 CTL_FIELD_OFF = 0
@@ -347,8 +348,6 @@ STROKE_TARGET_PERIOD_S = 1e-3
 """Default update period of the stroke-target law [s] (1 kHz; seatmj default).  Its
 prediction is the costly part of a step; the held load changes by a fraction of
 a percent per period, and the MREA's own response (Eq. 3.3) is milliseconds."""
-CUSHION_N_PER_M, CUSHION_N_S_PER_M = 37.7e3, 159.0
-"""The seat cushion of the biodynamic occupant (Table 1.1, K2c and C2c)."""
 PREDICT_STEP_S = 5e-4
 """Stroke-target predictor step [s] (RK4; the seat's viscous time m_s / Cp is 4.6 ms)."""
 PREDICT_STEPS = 600

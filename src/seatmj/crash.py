@@ -33,7 +33,7 @@ from .errors import ParameterError, SeatmjError
 from .excitation import TabulatedPulse, TriangularPulse
 from .kernel import KernelPorts
 from .models import Channel, Plant, compile_spec, load_spec, model_file
-from .occupants import SEAT_STROKING_MASS_KG, get_occupant
+from .occupants import CUSHION_N_PER_M, CUSHION_N_S_PER_M, SEAT_STROKING_MASS_KG, get_occupant
 from .simulation import Simulation, Trace
 from .units import FT_PER_S, MM, G
 
@@ -98,8 +98,8 @@ class BiodynamicOccupant:
     body_mass_kg: float = TABLE_1_1_BODY_MASS_KG
     torso_equipment_kg: float = TORSO_EQUIPMENT_KG
     helmet_kg: float = HELMET_KG
-    k2c: float = 37.7e3  # cushion [N/m]
-    c2c: float = 159.0  # cushion [N s/m]
+    k2c: float = CUSHION_N_PER_M  # cushion [N/m]
+    c2c: float = CUSHION_N_S_PER_M  # cushion [N s/m]
     k4: float = 2.84e3  # torso-viscera [N/m]
     k5: float = 202.3e3  # torso-head [N/m]
     zeta: tuple[float, float, float, float] = (0.25, 0.11, 0.5, 0.1)  # zeta2..zeta5
@@ -207,15 +207,7 @@ class MreaSeat:
                 spec.delete(spec.body(name))
             spec.body("seat").mass = self.seat_mass_kg
         model = compile_spec(spec, path)
-        stroke = model.joint("mrea_stroke")
-        ports = KernelPorts(
-            piston_qpos=int(stroke.qposadr[0]),
-            piston_dof=int(stroke.dofadr[0]),
-            seat_dof=int(stroke.dofadr[0]),
-            damper_actuator=model.actuator("mrea").id,
-            friction_dof=int(stroke.dofadr[0]),
-            stroke_sign=-1.0,
-        )
+        ports = KernelPorts.on_joint(model, "mrea_stroke", "mrea", stroke_sign=-1.0)
         extra = EndStop(self.stroke_m).userdata()
         if self.occupant_model == "biodynamic":
             dofs = tuple(

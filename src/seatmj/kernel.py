@@ -837,6 +837,17 @@ class KernelPorts:
     stroke_sign: float = 1.0
     logged_dof: int = -1
 
+    @classmethod
+    def on_joint(
+        cls, model: mujoco.MjModel, joint: str, actuator: str | None = None, **kw
+    ) -> KernelPorts:
+        """Ports of a seat whose one slide ``joint`` is the piston, the seat's own dof
+        and the friction dof; ``actuator`` names the damper's (None: no damper)."""
+        j = model.joint(joint)
+        dof = int(j.dofadr[0])
+        act = model.actuator(actuator).id if actuator is not None else -1
+        return cls(int(j.qposadr[0]), dof, dof, act, dof, **kw)
+
 
 def encode(
     model: mujoco.MjModel,

@@ -136,14 +136,7 @@ class SdofSeat:
         spec.option.timestep = self.timestep_s
         spec.option.gravity = [0.0, 0.0, -G]
         model = compile_spec(spec, path)
-        jnt = model.joint("seat_z")
-        ports = KernelPorts(
-            piston_qpos=int(jnt.qposadr[0]),
-            piston_dof=int(jnt.dofadr[0]),
-            seat_dof=int(jnt.dofadr[0]),
-            damper_actuator=model.actuator("mr_damper").id,
-            friction_dof=int(jnt.dofadr[0]),
-        )
+        ports = KernelPorts.on_joint(model, "seat_z", "mr_damper")
         channels = (
             Channel("seat_z", "seat_acc", 2, absolute=True),
             Channel("base_z", "floor_acc", 2, absolute=True),

@@ -14,6 +14,9 @@ from .errors import ParameterError
 SEAT_STROKING_MASS_KG = 11.5
 """Stroking part of the unarmored SH-60 crew seat [kg] (seat-physics.md 1)."""
 
+CUSHION_N_PER_M, CUSHION_N_S_PER_M = 37.7e3, 159.0
+"""The seat cushion under the occupant (Table 1.1, K2c [N/m] and C2c [N s/m])."""
+
 BODY_FRACTION_ON_SEAT = 0.71
 """Fraction of body mass carried by the seat pan (seat-physics.md 4, 5)."""
 

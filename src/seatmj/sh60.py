@@ -24,7 +24,7 @@ import numpy as np
 from .errors import ParameterError
 from .kernel import KernelPorts
 from .models import Channel, Plant, compile_spec, load_spec, model_file
-from .occupants import SEAT_STROKING_MASS_KG, get_occupant
+from .occupants import CUSHION_N_PER_M, CUSHION_N_S_PER_M, SEAT_STROKING_MASS_KG, get_occupant
 from .units import N_PER_MM, G
 
 VARIANTS = ("unmodified", "retrofit")
@@ -96,8 +96,8 @@ class SeatParameters:
     spring_cap_mass_kg: float = 1.0
     handover_travel_m: float | None = None
     flea_load_n: float = VLEA_LOAD_FACTOR * G * CALIBRATION_SEAT_MASS_KG
-    cushion_stiffness_n_per_m: float = 37.7e3
-    cushion_damping_n_s_per_m: float = 159.0
+    cushion_stiffness_n_per_m: float = CUSHION_N_PER_M
+    cushion_damping_n_s_per_m: float = CUSHION_N_S_PER_M
     timestep_s: float = 1e-4
     provenance: dict = field(default_factory=dict, compare=False, repr=False)
 
@@ -205,24 +205,12 @@ class SH60Seat:
         edited); ``qpos0`` defaults to the model's static equilibrium."""
         retrofit = self.variant == "retrofit"
         flea = model.joint("flea_stroke")
-        if retrofit:
-            susp = model.joint("suspension_stroke")
-            ports = KernelPorts(
-                piston_qpos=int(susp.qposadr[0]),
-                piston_dof=int(susp.dofadr[0]),
-                seat_dof=int(susp.dofadr[0]),
-                damper_actuator=model.actuator("mr_damper").id,
-                friction_dof=int(susp.dofadr[0]),
-                seat_dof2=int(flea.dofadr[0]),
+        if retrofit:  # the FLEA in series adds its rate to the seat's
+            ports = KernelPorts.on_joint(
+                model, "suspension_stroke", "mr_damper", seat_dof2=int(flea.dofadr[0])
             )
         else:
-            ports = KernelPorts(
-                piston_qpos=int(flea.qposadr[0]),
-                piston_dof=int(flea.dofadr[0]),
-                seat_dof=int(flea.dofadr[0]),
-                damper_actuator=-1,
-                friction_dof=int(flea.dofadr[0]),
-            )
+            ports = KernelPorts.on_joint(model, "flea_stroke")
         channels = (
             Channel("rear_pan_z", "rear_pan_acc", 2, absolute=True),
             Channel("front_pan_z", "front_pan_acc", 2, absolute=True),
