@@ -30,6 +30,7 @@ from seatmj.crash import (
 from seatmj.damper import MREA
 from seatmj.errors import ParameterError
 from seatmj.excitation import TabulatedPulse, TriangularPulse
+from seatmj.laws import stroke_target
 from seatmj.units import G
 
 from .crash_reference import biodynamic_reference
@@ -161,30 +162,25 @@ def test_vlea_holds_14_5_g_and_does_not_bottom(occupant):
 
 
 def test_compiled_crash_laws_equal_the_python_laws():
-    """kernel._crash_load and each law's readable load() agree over random states."""
-    from seatmj import kernel
-
+    """Each law's compiled function and its plain-Python original (``.py_func``, through
+    the readable ``load()``) agree over random states."""
     seat = MreaSeat("50m")
     rng = np.random.default_rng(7)
     for law in _laws(seat).values():
         if law.name == "stroke-target":  # keeps state: the next test
             continue
-        ud = np.zeros(kernel.HEADER_SIZE)
-        p = law.params()
-        ud[kernel.CTL_P : kernel.CTL_P + len(p)] = p
+        p = np.array(law.params(), dtype=np.float64)
         for _ in range(200):
             x, u = rng.uniform(0, 0.3), rng.uniform(-1, 8)
             a, vf = rng.uniform(0, 500), rng.uniform(0, 13)
-            fast = kernel._crash_load(ud, law.kind, x, u, a, vf)
+            fast = type(law).step(0.0, x, u, u, np.nan, -vf, a, p)
             assert fast == pytest.approx(law.load(x, u, a, vf), rel=1e-7, abs=1e-6), law.name
 
 
 def test_compiled_stroke_target_law_equals_the_python_law():
-    """kernel.stroke_target_load and StrokeTarget.load (the readable twin) find the same
+    """stroke_target.stroke_target_load and StrokeTarget.load (the readable twin) find the same
     load over random states (to rounding), and it is a crossing of the predicted
     stroke through the stroke left (within 1 N of load)."""
-    from seatmj import kernel
-
     seat = MreaSeat("50m")
     law = stroke_target_for(seat)
     cp = MREA().cp
@@ -195,7 +191,7 @@ def test_compiled_stroke_target_law_equals_the_python_law():
         com = (x + rng.uniform(0, 0.3), u + rng.uniform(-3, 4))
         a, vf, slope = rng.uniform(0, 500), rng.uniform(0, 13), rng.uniform(-2e4, 2e4)
         tau, f_now = rng.choice([0.0, 0.01, 0.02]), rng.uniform(0, law.cap)
-        fast = kernel.stroke_target_load(law.params(), cp, tau, f_now, x, u, *com, a, vf, slope)
+        fast = stroke_target.stroke_target_load(law.params(), cp, tau, f_now, x, u, *com, a, vf, slope)
         twin = law.load(x, u, a, vf, slope, cp, com, tau, f_now)
         assert fast == pytest.approx(twin, rel=1e-9)
         loads.append(fast)
@@ -455,16 +451,15 @@ def test_stroke_target_prediction_matches_scipy(
     """The compiled predictor and its readable twin agree to rounding, and both match
     scipy's integration of the same two-mass model within 0.2 mm (RK4 at 0.5 ms
     across the kinks of max(load, Cp u) and of the held seat; measured 0.03 mm)."""
-    from seatmj import kernel
 
     law = stroke_target_for(MreaSeat("50m"))
     cp = MREA().cp
-    floor = kernel._triangle_ahead(a_floor, v_floor_down, slope)
+    floor = stroke_target._triangle_ahead(a_floor, v_floor_down, slope)
     assert floor == pytest.approx(law.floor_ahead(a_floor, v_floor_down, slope))
     m_s = law.params()[4]
     model = (m_s, law.mass_kg - m_s, *law.params()[5:7], cp, f_now, tau)
     state = (rate, compression, compression_rate, floor)
-    fast = kernel._predicted_stroke(load, *state, model)
+    fast = stroke_target._predicted_stroke(load, *state, model)
     twin = law.predicted_stroke(load, *state, cp, tau, f_now)
     assert fast == pytest.approx(twin, rel=1e-12)
     ref = _two_mass_reference(law, load, *state, cp, tau, f_now)
@@ -489,12 +484,11 @@ def test_stroke_target_floor_prediction_continues_the_triangle():
 def test_stroke_target_one_mass_after_the_pulse_is_constant_deceleration():
     """One rigid mass, no viscous floor, no floor motion left: the smallest constant
     load that stops rate u in the stroke left s is M u^2 / (2 s) (to 0.1 %)."""
-    from seatmj import kernel
 
     law = StrokeTarget(80.0, 0.29, cap_n=1e6)  # no seat pan model: one mass
     for u, stroke in ((3.0, 0.1), (5.0, 0.05), (1.0, 0.25)):
         expected = 80.0 * u * u / (2 * (0.29 - stroke))
-        fast = kernel.stroke_target_load(
+        fast = stroke_target.stroke_target_load(
             law.params(), 0.0, 0.0, 0.0, stroke, u, stroke, u, 0.0, 0.0, 0.0
         )
         assert fast == pytest.approx(expected, rel=1e-3)

@@ -8,11 +8,11 @@ import numpy as np
 import pytest
 from scipy.signal import lsim
 
-from seatmj import kernel
 from seatmj.crash import MreaSeat, stroke_target_for
 from seatmj.criteria import DRI_OMEGA_RAD_S, DRI_ZETA, dri_response
 from seatmj.damper import MREA
 from seatmj.errors import ParameterError
+from seatmj.laws import stroke_target
 
 
 @pytest.mark.parametrize("seed", [0, 1, 2])
@@ -44,7 +44,7 @@ def test_early_stop_gives_the_same_answer_as_the_full_prediction():
     rng = np.random.default_rng(3)
     for _ in range(200):
         u, d, w = rng.uniform(0, 8), rng.uniform(-0.01, 0.05), rng.uniform(-3, 3)
-        floor = kernel._triangle_ahead(
+        floor = stroke_target._triangle_ahead(
             rng.uniform(0, 500), rng.uniform(0, 13), rng.uniform(-2e4, 2e4)
         )
         model = (
@@ -57,6 +57,6 @@ def test_early_stop_gives_the_same_answer_as_the_full_prediction():
             rng.choice([0.0, 0.02]),
         )
         load = rng.uniform(0, law.cap)
-        full = kernel._predicted_stroke(load, u, d, w, floor, model)
+        full = stroke_target._predicted_stroke(load, u, d, w, floor, model)
         limit = full * rng.uniform(0.5, 1.5)
-        assert (kernel._stroke_beyond(load, u, d, w, floor, model, limit) > limit) == (full > limit)
+        assert (stroke_target._stroke_beyond(load, u, d, w, floor, model, limit) > limit) == (full > limit)

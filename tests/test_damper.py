@@ -7,7 +7,7 @@ import pytest
 
 from seatmj import kernel
 from seatmj.controllers import Skyhook
-from seatmj.damper import MRDamper, lag_coefficient
+from seatmj.damper import MRDamper, current_for_force, lag_coefficient
 from seatmj.errors import ParameterError
 from seatmj.excitation import NoExcitation
 from seatmj.units import N_S_PER_MM
@@ -44,7 +44,7 @@ def test_inverse_is_identity_over_range(velocity, sdof_50m):
     f_off, f_on = d.force(0.0, velocity), d.force(d.current_max, velocity)
     for f in np.linspace(f_off, f_on, 25)[1:-1]:
         i_ref = d.current_for_force(f, velocity)
-        i_fast = kernel._current_for_force(sim_ud, f, velocity, np.tanh(velocity / d.v_eps))
+        i_fast = current_for_force(sim_ud, f, velocity, np.tanh(velocity / d.v_eps))
         assert 0.0 <= i_ref <= d.current_max
         assert d.force(i_ref, velocity) == pytest.approx(f, rel=1e-10)
         assert d.force(i_fast, velocity) == pytest.approx(f, rel=1e-10)
@@ -58,11 +58,11 @@ def test_semi_active_limits(sdof_50m):
     # force against the dissipative direction -> off state
     assert d.current_for_force(-50.0, v) == 0.0
     th = np.tanh(v / d.v_eps)
-    assert kernel._current_for_force(ud, -50.0, v, th) == 0.0
+    assert current_for_force(ud, -50.0, v, th) == 0.0
     # below the off-state force -> off; above the on-state force -> on
     assert d.current_for_force(0.5 * d.force(0.0, v), v) == 0.0
     assert d.current_for_force(2.0 * d.force(1.5, v), v) == d.current_max
-    assert kernel._current_for_force(ud, 2.0 * d.force(1.5, v), v, th) == d.current_max
+    assert current_for_force(ud, 2.0 * d.force(1.5, v), v, th) == d.current_max
 
 
 def test_invalid_damper_parameters():

@@ -9,7 +9,7 @@ import math
 import numpy as np
 import pytest
 
-from seatmj import cli, kernel
+from seatmj import cli
 from seatmj.controllers import (
     Cla,
     ConstantCurrent,
@@ -174,7 +174,7 @@ def test_nan_sensor_never_gives_a_non_finite_state(law, sensor, sensors, sdof_50
     assert_dissipative(trace, plant)
     report = sim.fault_report()
     assert report["faults"][0]["started_s"] == pytest.approx(0.05, abs=1.1e-3)
-    used = kernel.law_sensors(controller.kind) >> SENSORS.index(sensor) & 1
+    used = int(sensor in controller.inputs)
     if used:  # the law reads it: it falls back to field off, logged once, at the fault
         (fallback,) = report["fallbacks"]
         assert fallback["reason"] == "non-finite" and fallback["sensor"] == sensor
@@ -198,7 +198,7 @@ def test_nan_sensor_in_a_crash_falls_back_to_a_constant_yield(law, sensor):
     result = run_crash(plant, crash_pulse("minor"), controller, MREA(), faults=(fault,))
     for name in ("stroke_m", "damper_force_n", "yield_force_n"):
         assert np.all(np.isfinite(result.series[name])), name
-    used = kernel.law_sensors(controller.kind) >> SENSORS.index(sensor) & 1
+    used = int(sensor in controller.inputs)
     fallbacks = result.summary["fallbacks"]
     assert len(fallbacks) == used
     if used:
@@ -307,10 +307,52 @@ def test_late_sweep_fault_is_a_clear_error(sdof_50m):
         StrokeTarget,
     ],
 )
-def test_kernel_checks_the_inputs_each_law_reads(cls):
-    mask = kernel.law_sensors(cls.kind)
-    read = {name for i, name in enumerate(SENSORS) if mask >> i & 1}
-    assert read == set(LAW_INPUTS[cls.name])
+def test_each_law_reads_only_the_inputs_it_declares(cls):
+    """The kernel checks the inputs a law declares (``Law.inputs``, its ``LAW_SENSORS``
+    mask); the declared sets are the table of issue 15 (the force laws all read the
+    stroke rate: its sign), and the law's function gives the same output when every
+    input it does not declare is NaN (so a fault there cannot reach it)."""
+    expected = {
+        "off": (),
+        "constant": (),
+        "skyhook": ("stroke_rate", "abs_vel"),
+        "groundhook": ("stroke_rate", "floor_vel"),
+        "passive": (),
+        "constant-yield": (),
+        "vlea": ("stroke_rate",),
+        "vpea": ("stroke", "stroke_rate"),
+        "cla": ("stroke_rate",),
+        "stroke-target": ("stroke", "stroke_rate", "floor_vel", "floor_accel"),
+    }
+    assert set(cls.inputs) == set(expected[cls.name]) == set(LAW_INPUTS[cls.name])
+    if cls is StrokeTarget:
+        return  # stateful (its block holds its observer); the crash fault tests cover it
+    law = _example(cls)
+    rng = np.random.default_rng(3)
+    for _ in range(50):
+        values = dict(zip(SENSORS, rng.uniform(-3.0, 3.0, len(SENSORS)), strict=True))
+        masked = {k: (v if k in cls.inputs else math.nan) for k, v in values.items()}
+        outs = []
+        for v in (values, masked):
+            rate = v["stroke_rate"]
+            args = (v["stroke"], rate, rate, v["abs_vel"], v["floor_vel"], v["floor_accel"])
+            outs.append(cls.step.py_func(0.0, *args, np.array(law.params(), dtype=float)))
+        assert outs[0] == outs[1], cls.name
+
+
+_EXAMPLES = {
+    ConstantCurrent: (0.5,),
+    Skyhook: (1000.0,),
+    Groundhook: (1000.0,),
+    ConstantYield: (5900.0,),
+    Vlea: (10_000.0,),
+    Vpea: (11_000.0, 8_000.0, 11_000.0),
+    Cla: (500.0, 10_000.0),
+}
+
+
+def _example(cls):
+    return cls(*_EXAMPLES.get(cls, ()))
 
 
 def test_crash_cli_reports_faults_and_fallbacks(tmp_path):

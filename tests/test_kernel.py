@@ -11,14 +11,11 @@ import numpy as np
 import pytest
 
 from seatmj import callback, kernel
-from seatmj.controllers import (
-    CTL_SKYHOOK,
-    Controller,
-    FieldOff,
-)
 from seatmj.damper import MRDamper
 from seatmj.errors import CallbackError, SimulationError
 from seatmj.excitation import LogSweep, Sine
+from seatmj.laws import FieldOff, VibrationLaw
+from seatmj.laws.vibration import skyhook
 from seatmj.models import SdofSeat
 from seatmj.runners import build_controller
 from seatmj.simulation import Simulation
@@ -130,9 +127,9 @@ def test_a_different_callback_cannot_overlap(sdof_50m):
 
 
 @dataclass(frozen=True)
-class _Exploding(Controller):
-    kind: ClassVar[int] = CTL_SKYHOOK
+class _Exploding(VibrationLaw, register=False):
     name: ClassVar[str] = "exploding"
+    step: ClassVar = skyhook
 
     def params(self):
         return (1000.0,)
@@ -207,13 +204,13 @@ def test_layout_discovery_reads_only_inside_mjdata(monkeypatch):
     pointers: reading further ran past the end of mjData (4.1) and segfaulted where
     the struct's mapping ends, e.g. in a Dask worker thread's malloc arena."""
     reads = []
-    original = kernel._words
+    original = kernel.abi._words
 
     def spy(address, nwords):
         reads.append((address, nwords))
         return original(address, nwords)
 
-    monkeypatch.setattr(kernel, "_words", spy)
+    monkeypatch.setattr(kernel.abi, "_words", spy)
     layout = kernel.discover_layout()
     base = min(a for a, _ in reads)  # the first chunk starts at the struct's address
     furthest = max(a + 8 * n for a, n in reads) - base

@@ -30,9 +30,11 @@ import math
 from dataclasses import dataclass, replace
 
 import numpy as np
+from numba import njit
 from scipy.optimize import brentq
 
 from .errors import ParameterError
+from .kernel.userdata import Slot
 from .units import N_S_PER_MM
 
 V_EPS_M_PER_S = 0.1
@@ -214,3 +216,69 @@ class MREA:
             return 0.0
         fy = (abs(force) - self.cp * abs(velocity)) / abs(th)
         return min(max(fy, 0.0), self.fy_max_n)
+
+
+# --- the compiled damper (the kernel's step calls it; read from userdata) ------------
+
+
+@njit(cache=True, error_model="numpy")
+def damper_force(ud, current, v, th):
+    """n [Cp(I) v + Fy(I) th] with ``th = tanh(v / v_eps)`` computed once by the caller."""
+    cp = ((ud[Slot.CP3] * current + ud[Slot.CP2]) * current + ud[Slot.CP1]) * current + ud[Slot.CP0]
+    fy = ((ud[Slot.FY3] * current + ud[Slot.FY2]) * current + ud[Slot.FY1]) * current + ud[Slot.FY0]
+    return cp * v + fy * th
+
+
+@njit(cache=True, error_model="numpy")
+def current_for_force(ud, force, v, th):
+    """Safeguarded Newton on the monotone cubic; semi-active limits included.
+
+    ``th = tanh(v / v_eps)``.  With ``s = |v|`` and ``|th|`` the delivered
+    magnitude is the cubic ``c3 I^3 + c2 I^2 + c1 I + c0`` (``c_k = Cp_k s +
+    Fy_k |th|``), increasing on the valid range.
+    """
+    if force * v <= 0.0:
+        return 0.0
+    speed = abs(v)
+    ath = abs(th)
+    i_max = ud[Slot.I_MAX]
+    c3 = ud[Slot.CP3] * speed + ud[Slot.FY3] * ath
+    c2 = ud[Slot.CP2] * speed + ud[Slot.FY2] * ath
+    c1 = ud[Slot.CP1] * speed + ud[Slot.FY1] * ath
+    c0 = ud[Slot.CP0] * speed + ud[Slot.FY0] * ath - abs(force)
+    if c0 >= 0.0:
+        return 0.0
+    if ((c3 * i_max + c2) * i_max + c1) * i_max + c0 <= 0.0:
+        return i_max
+    lo, hi = 0.0, i_max
+    x = 0.5 * i_max
+    for _ in range(60):
+        g = ((c3 * x + c2) * x + c1) * x + c0
+        if g > 0.0:
+            hi = x
+        else:
+            lo = x
+        dg = (3.0 * c3 * x + 2.0 * c2) * x + c1
+        step_ok = dg > 0.0
+        if step_ok:
+            xn = x - g / dg
+            step_ok = lo < xn < hi
+        if not step_ok:
+            xn = 0.5 * (lo + hi)
+        if abs(xn - x) <= 1e-14 * (1.0 + x):
+            return xn
+        x = xn
+    return x
+
+
+@njit(cache=True, error_model="numpy")
+def mrea_yield_for_force(ud, force, v, th):
+    """MREA yield force [N] for a desired force: ``F = Cp v + Fy tanh(v / v_eps)``.
+
+    Semi-active limits: no force against the velocity (Fy = 0), never below
+    the viscous floor Cp v (Fy >= 0), never above the on-state yield.
+    """
+    if force * v <= 0.0 or th == 0.0:
+        return 0.0
+    fy = (abs(force) - ud[Slot.MREA_CP] * abs(v)) / abs(th)
+    return min(max(fy, 0.0), ud[Slot.I_MAX])

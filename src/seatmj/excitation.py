@@ -11,8 +11,11 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numba import carray, njit
 
 from .errors import ParameterError
+from .kernel.intrinsics import as_f64_ptr
+from .kernel.userdata import Slot
 
 
 def sine_acceleration(t, amplitude: float, frequency: float):
@@ -675,3 +678,62 @@ def _check_pulse(sink_rate: float, peak: float) -> None:
         raise ParameterError(f"sink rate must be positive, got {sink_rate} m/s")
     if not peak > 0:
         raise ParameterError(f"pulse peak must be positive, got {peak} m/s^2")
+
+
+# --- the compiled floor motion (the kernel's step calls it) -----------------------
+
+
+@njit(cache=True, error_model="numpy")
+def floor_motion(ud, t):
+    """Floor acceleration [m/s^2] and velocity [m/s] at ``t`` [s] of the run's excitation
+    (its kind and parameters in ``ud``; the log sweep's velocity integrated by
+    :func:`advance_floor_velocity`)."""
+    kind = int(ud[Slot.EXC_KIND])
+    if kind == EXC_SINE:
+        amp, f = ud[Slot.EXC_P], ud[Slot.EXC_P + 1]
+        w = 2.0 * math.pi * f
+        return amp * math.sin(w * t), -amp / w * math.cos(w * t)
+    if kind == EXC_LOG_SWEEP:
+        return log_sweep_accel(ud, t), ud[Slot.S_VFLOOR]
+    if kind == EXC_TRIANGLE:
+        peak, duration, t_start, sink = ud[Slot.EXC_P], ud[Slot.EXC_P + 1], ud[Slot.EXC_P + 2], ud[Slot.EXC_P + 3]
+        tau = (t - t_start) / duration
+        if tau <= 0.0:
+            return 0.0, -sink
+        if tau >= 1.0:
+            return 0.0, -sink + 0.5 * peak * duration
+        a = peak * (1.0 - abs(2.0 * tau - 1.0))
+        if tau <= 0.5:
+            return a, -sink + peak * duration * tau * tau
+        return a, -sink + peak * duration * (0.5 - (1.0 - tau) * (1.0 - tau))
+    if kind == EXC_TABLE:
+        n = int(ud[Slot.EXC_P + 1])
+        table = carray(as_f64_ptr(np.int64(ud[Slot.EXC_P])), (2 * n,))
+        x = (t - ud[Slot.EXC_P + 2]) / ud[Slot.EXC_P + 3]
+        if x <= 0.0:
+            return 0.0, table[1]
+        i = int(x)
+        if i >= n - 1:
+            return 0.0, table[2 * n - 1]
+        w = x - i
+        return (
+            (1.0 - w) * table[2 * i] + w * table[2 * i + 2],
+            (1.0 - w) * table[2 * i + 1] + w * table[2 * i + 3],
+        )
+    return 0.0, 0.0
+
+
+@njit(cache=True, error_model="numpy")
+def log_sweep_accel(ud, t):
+    amp, f0, t1, k = ud[Slot.EXC_P], ud[Slot.EXC_P + 1], ud[Slot.EXC_P + 3], ud[Slot.EXC_P + 4]
+    if k == 0.0:
+        return amp * math.sin(2.0 * math.pi * f0 * t)
+    return amp * math.sin(2.0 * math.pi * f0 * t1 / k * (math.exp(k * t / t1) - 1.0))
+
+
+@njit(cache=True, error_model="numpy")
+def advance_floor_velocity(ud, t, a0, v0):
+    """Floor velocity of integrated excitations: trapezoid to the next step."""
+    if int(ud[Slot.EXC_KIND]) == EXC_LOG_SWEEP:
+        dt = ud[Slot.DT]
+        ud[Slot.S_VFLOOR] = v0 + 0.5 * dt * (a0 + log_sweep_accel(ud, t + dt))

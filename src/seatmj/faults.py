@@ -38,12 +38,32 @@ from dataclasses import dataclass
 
 import mujoco
 import numpy as np
+from numba import njit
 
-from . import kernel
-from .controllers import CTL_PASSIVE, Cla, Controller, CrashLaw, StrokeTarget, Vlea, Vpea
 from .damper import lag_coefficient
 from .errors import CallbackError, ParameterError
-from .sensors import IDEAL, SensorModel
+from .kernel import userdata as kernel
+from .kernel.userdata import (
+    EV_FALLBACK,
+    EV_FAULT,
+    EV_FAULT_END,
+    EV_RESUME,
+    EVENT_WIDTH,
+    FK_DROPOUT,
+    FK_NAN,
+    FK_POWER_LOSS,
+    FK_STUCK,
+    MAX_EVENTS,
+    N_SENSORS,
+    RSN_NONFINITE,
+    RSN_STALE,
+    RSN_STUCK,
+    SENSORS_REALISTIC,
+    FaultSlot,
+    Slot,
+)
+from .laws import REGISTRY, Cla, CrashLaw, Law, StrokeTarget, Vlea, Vpea
+from .sensors import IDEAL, SensorModel, estimate
 
 FAULT_KINDS = ("power-loss", "sensor-nan", "sensor-stuck", "sensor-dropout")
 SENSORS = kernel.SENSOR_NAMES
@@ -52,21 +72,10 @@ SENSORS = kernel.SENSOR_NAMES
 velocity, skyhook), ``floor_vel`` (the floor's, groundhook) and ``floor_accel``
 (the floor's acceleration, the stroke-target law)."""
 
-LAW_INPUTS = {
-    # the inputs each law reads (kernel.law_sensors is the compiled twin)
-    "off": (),
-    "constant": (),
-    "skyhook": ("stroke_rate", "abs_vel"),
-    "groundhook": ("stroke_rate", "floor_vel"),
-    "passive": (),
-    "constant-yield": (),
-    "vlea": ("stroke_rate",),
-    "vpea": ("stroke", "stroke_rate"),
-    "cla": ("stroke_rate",),
-    "stroke-target": ("stroke", "stroke_rate", "floor_vel", "floor_accel"),
-}
+LAW_INPUTS = {name: cls.inputs for name, cls in REGISTRY.items()}
 """Which measured inputs each control law reads (the force laws all read the stroke
-rate: its sign, and the damper inverse needs the piston velocity)."""
+rate: its sign, and the damper inverse needs the piston velocity); the laws declare
+them (``Law.inputs``)."""
 
 _KIND_CODE = {
     "power-loss": kernel.FK_POWER_LOSS,
@@ -212,7 +221,7 @@ def check_faults(faults) -> None:
             raise ParameterError(f"faults must be seatmj.faults.Fault objects, got {f!r}")
 
 
-def safe_yield_n(controller: Controller) -> float:
+def safe_yield_n(controller: Law) -> float:
     """The constant yield force [N] a crash law falls back to on a sensor fault.
 
     VLEA, CLA and stroke-target: their 14.5 g load (the VLEA load, the CLA and
@@ -236,7 +245,7 @@ def safe_yield_n(controller: Controller) -> float:
 def encode(
     model: mujoco.MjModel,
     data: mujoco.MjData,
-    controller: Controller,
+    controller: Law,
     faults=(),
     sensors: SensorModel = IDEAL,
 ) -> None:
@@ -291,7 +300,7 @@ def fault_report(model: mujoco.MjModel, data: mujoco.MjData, faults=()) -> dict:
     rows = rows.reshape(n, kernel.EVENT_WIDTH)
     out = [dict(f.to_dict(), started_s=None, ended_s=None) for f in faults]
     fallbacks: list[dict] = []
-    crash_law = ud[kernel.CTL_KIND] >= CTL_PASSIVE
+    crash_law = ud[kernel.LAW_CRASH] != 0.0
     for t, ev, code, sensor in rows:
         ev, code, sensor = int(ev), int(code), int(sensor)
         if ev == kernel.EV_FAULT and code < len(out):
@@ -311,3 +320,124 @@ def fault_report(model: mujoco.MjModel, data: mujoco.MjData, faults=()) -> dict:
         elif ev == kernel.EV_RESUME and fallbacks:
             fallbacks[-1]["end_s"] = float(t)
     return {"faults": out, "fallbacks": fallbacks, "events_lost": int(ud[fb + kernel.FS_LOST])}
+
+
+# --- compiled: the law's inputs sampled with the run's faults, and the delivered current --
+
+
+@njit(cache=True, error_model="numpy")
+def _event(ud, fb, t, kind, code, sensor):
+    """Append (time, kind, code, sensor) to the run's event log; count what does not fit."""
+    n = int(ud[fb + FaultSlot.FS_NEVENT])
+    if n >= MAX_EVENTS:
+        ud[fb + FaultSlot.FS_LOST] += 1.0
+        return
+    i = fb + FaultSlot.FS_EVENTS + EVENT_WIDTH * n
+    ud[i] = t
+    ud[i + 1] = kind
+    ud[i + 2] = code
+    ud[i + 3] = sensor
+    ud[fb + FaultSlot.FS_NEVENT] = n + 1
+
+
+@njit(cache=True, error_model="numpy")
+def measure(ud, fb, t, stroke, rate, v_seat, v0, a0):
+    """Sample the law's inputs into ``ud[fb + FaultSlot.FS_MEAS:]``, faults applied; False between
+    samples (realistic sensors: the controller runs at its sample rate)."""
+    if ud[fb + FaultSlot.FS_MODE] == SENSORS_REALISTIC:
+        if ud[fb + FaultSlot.FS_INIT] == 0.0:
+            ud[fb + FaultSlot.FS_NEXT] = t
+        elif t < ud[fb + FaultSlot.FS_NEXT] - 0.5 * ud[Slot.DT]:
+            return False
+        vals = estimate(ud, fb, t, stroke, rate, v_seat, v0, a0)
+        ud[fb + FaultSlot.FS_NEXT] += ud[fb + FaultSlot.FS_PERIOD]
+    else:
+        vals = (stroke, rate, v_seat, v0, a0)
+    nf = int(ud[fb + FaultSlot.FS_NFAULT])
+    for s in range(N_SENSORS):
+        x = vals[s]
+        fresh = True
+        for k in range(nf):
+            j = fb + FaultSlot.FS_FAULTS + 4 * k
+            kind = int(ud[j])
+            if kind == FK_POWER_LOSS or int(ud[j + 2]) != s or t < ud[j + 1]:
+                continue
+            a = fb + FaultSlot.FS_ACTIVE + k
+            if ud[a] == 0.0:
+                ud[a] = 1.0
+                _event(ud, fb, t, EV_FAULT, k, s)
+                if kind == FK_STUCK:
+                    ud[fb + FaultSlot.FS_HELD + s] = x
+            if kind == FK_NAN:
+                x = math.nan
+            elif kind == FK_STUCK:
+                x = ud[fb + FaultSlot.FS_HELD + s]
+            elif kind == FK_DROPOUT:
+                if t < ud[j + 1] + ud[j + 3]:
+                    fresh = False  # no new sample: the law keeps the last one
+                elif ud[a] == 1.0:
+                    ud[a] = 2.0
+                    _event(ud, fb, t, EV_FAULT_END, k, s)
+        if fresh:
+            m = fb + FaultSlot.FS_MEAS + s
+            ud[fb + FaultSlot.FS_SAME + s] = ud[fb + FaultSlot.FS_SAME + s] + 1.0 if x == ud[m] else 0.0
+            ud[m] = x
+            ud[fb + FaultSlot.FS_FRESH + s] = t
+    return True
+
+
+@njit(cache=True, error_model="numpy")
+def check_inputs(ud, fb, t):
+    """``(reason, sensor)`` of the first input the law reads (``LAW_SENSORS``) that is non-finite, stale
+    (no fresh sample for FaultSlot.FS_STALE) or stuck (FaultSlot.FS_STUCK_N identical samples); (0, -1)."""
+    uses = int(ud[Slot.LAW_SENSORS])
+    stale = ud[fb + FaultSlot.FS_STALE]
+    stuck = ud[fb + FaultSlot.FS_STUCK_N]
+    for s in range(N_SENSORS):
+        if (uses >> s) & 1 == 0:
+            continue
+        if not math.isfinite(ud[fb + FaultSlot.FS_MEAS + s]):
+            return RSN_NONFINITE, s
+        if stale > 0.0 and t - ud[fb + FaultSlot.FS_FRESH + s] > stale:
+            return RSN_STALE, s
+        if stuck > 0.0 and ud[fb + FaultSlot.FS_SAME + s] >= stuck:
+            return RSN_STUCK, s
+    return 0, -1
+
+
+@njit(cache=True, error_model="numpy")
+def drive(ud, fb, t, current):
+    """The current that reaches the coil: the amplifier's lag (realistic sensors), and
+    after a power loss the coil's decay ``I(t) = I(T) exp(-(t - T) / tau_coil)``."""
+    if ud[fb + FaultSlot.FS_MODE] == SENSORS_REALISTIC:
+        current = ud[fb + FaultSlot.FS_I_ACT] + ud[fb + FaultSlot.FS_AMP_A] * (current - ud[fb + FaultSlot.FS_I_ACT])
+        ud[fb + FaultSlot.FS_I_ACT] = current
+    if ud[fb + FaultSlot.FS_PL_ON] == 0.0:
+        for k in range(int(ud[fb + FaultSlot.FS_NFAULT])):
+            j = fb + FaultSlot.FS_FAULTS + 4 * k
+            if int(ud[j]) == FK_POWER_LOSS and t >= ud[j + 1]:
+                ud[fb + FaultSlot.FS_PL_ON], ud[fb + FaultSlot.FS_PL_T] = 1.0, t
+                ud[fb + FaultSlot.FS_PL_I0] = ud[fb + FaultSlot.FS_I_LAST]
+                ud[fb + FaultSlot.FS_ACTIVE + k] = 1.0
+                _event(ud, fb, t, EV_FAULT, k, -1)
+                break
+    if ud[fb + FaultSlot.FS_PL_ON] != 0.0:
+        tau = ud[fb + FaultSlot.FS_COIL_TAU]
+        elapsed = t - ud[fb + FaultSlot.FS_PL_T]
+        current = ud[fb + FaultSlot.FS_PL_I0] * math.exp(-elapsed / tau) if tau > 0.0 else 0.0
+    ud[fb + FaultSlot.FS_I_LAST] = current
+    return current
+
+
+
+
+@njit(cache=True, error_model="numpy")
+def fallback_event(ud, fb, t, reason, which):
+    """Log a law's fall back to its safe state (``reason`` != 0) and its resumption."""
+    if reason != 0:
+        if ud[fb + FaultSlot.FS_FALLBACK] == 0.0:
+            ud[fb + FaultSlot.FS_FALLBACK] = 1.0
+            _event(ud, fb, t, EV_FALLBACK, reason, which)
+    elif ud[fb + FaultSlot.FS_FALLBACK] != 0.0:
+        ud[fb + FaultSlot.FS_FALLBACK] = 0.0
+        _event(ud, fb, t, EV_RESUME, 0, -1)

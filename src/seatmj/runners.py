@@ -10,17 +10,11 @@ from __future__ import annotations
 import math
 from dataclasses import asdict, dataclass, replace
 
-from .controllers import (
-    VIBRATION_CONTROLLERS,
-    ConstantCurrent,
-    Controller,
-    FieldOff,
-    Groundhook,
-    Skyhook,
-)
+from . import laws
 from .damper import MRDamper
 from .errors import ParameterError
 from .faults import Fault, check_faults
+from .laws import VIBRATION, Law
 from .models import Plant, SdofSeat
 from .occupants import get_occupant
 from .progress import Progress
@@ -41,7 +35,9 @@ class SweepJob:
         occupant: occupant preset, or None with ``mass_kg``.
         mass_kg: explicit mass [kg]: the supported mass of the SDOF seat, the
             occupant (dead weight on the pan) of a multibody seat.
-        control: control law name (``VIBRATION_CONTROLLERS``); None: field off.
+        control: control law name (``seatmj.laws.names("vibration")``), or a user's
+            ``path/to/file.py:function`` (docs/custom_law.md); None: field off.
+        control_params: a user's law's ``(name, value)`` parameters, in order.
         current_a: current of the constant-current law [A].
         zeta: off-state viscous damping ratio replacing the damper's [-].
         friction_n: seat Coulomb friction [N].
@@ -59,6 +55,7 @@ class SweepJob:
     occupant: str | None = "50m"
     mass_kg: float | None = None
     control: str | None = None
+    control_params: tuple[tuple[str, float], ...] = ()
     current_a: float = 0.5
     zeta: float | None = None
     friction_n: float | None = None
@@ -88,10 +85,13 @@ class SweepJob:
             raise ParameterError(f"mass must be positive, got {self.mass_kg} kg")
         if self.occupant is not None and self.mass_kg is None:
             get_occupant(self.occupant)
-        if self.control is not None and self.control not in VIBRATION_CONTROLLERS:
-            raise ParameterError(
-                f"unknown control {self.control!r}; choose one of {', '.join(VIBRATION_CONTROLLERS)}"
-            )
+        if laws.is_custom_spec(self.control):
+            laws.custom(self.control, family=VIBRATION, params=self.control_params)
+        else:
+            if self.control is not None:
+                laws.get(self.control, VIBRATION)
+            if self.control_params:
+                raise ParameterError("--control-param applies only to a user's law (file.py:function)")
         if not 0.0 <= self.current_a <= 1.5:
             raise ParameterError(f"current must be within 0-1.5 A, got {self.current_a}")
         if self.zeta is not None and not self.zeta >= 0:
@@ -135,20 +135,14 @@ def build_plant(job: SweepJob) -> Plant:
     return SdofSeat.for_occupant(job.occupant, **kwargs).build()
 
 
-def build_controller(name: str, plant: Plant, current_a: float = 0.5) -> Controller:
-    """A vibration controller by name, with hook gains from the plant (Eq. 4.5)."""
-    m, k = plant.supported_mass_kg, plant.stiffness_n_per_m
-    if name == "off":
-        return FieldOff()
-    if name == "constant":
-        return ConstantCurrent(current_a)
-    if name == "skyhook":
-        return Skyhook.for_seat(m, k)
-    if name == "groundhook":
-        return Groundhook.for_seat(m, k)
-    raise ParameterError(
-        f"unknown control {name!r}; choose one of {', '.join(VIBRATION_CONTROLLERS)}"
-    )
+def build_controller(
+    name: str, plant: Plant, current_a: float = 0.5, params=(), family: str = VIBRATION
+) -> Law:
+    """A law by name (``seatmj.laws.REGISTRY``; hook gains from the plant, Eq. 4.5), or a
+    user's ``path/to/file.py:function`` with its ``(name, value)`` parameters."""
+    if laws.is_custom_spec(name):
+        return laws.custom(name, family=family, params=params)
+    return laws.get(name, family).for_plant(plant, current_a)
 
 
 def build_damper(job: SweepJob, plant: Plant) -> tuple[MRDamper, float]:
@@ -174,7 +168,7 @@ def run_sweep_job(
 ) -> SweepResult:
     """Run a sweep job and return its result (configuration included)."""
     plant = build_plant(job)
-    controller = build_controller(job.control_name, plant, job.current_a)
+    controller = build_controller(job.control_name, plant, job.current_a, job.control_params)
     damper, friction = build_damper(job, plant)
     config = asdict(job)
     if job.seat_params is not None:
@@ -184,6 +178,8 @@ def run_sweep_job(
     config["control"] = job.control_name
     config["supported_mass_kg"] = plant.supported_mass_kg
     config["controller"] = {"name": controller.name, "params": list(controller.params())}
+    if job.control_params:
+        config["controller"]["param_names"] = [n for n, _ in job.control_params]
     config["damper"] = asdict(damper)
     config["amplitude_m_per_s2"] = job.amplitude_g * G
     sensors = sensor_model(job.sensors, job.sensor_seed)

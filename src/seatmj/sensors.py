@@ -37,13 +37,16 @@ from __future__ import annotations
 import math
 from dataclasses import asdict, dataclass
 
+import numpy as np
+from numba import njit
+
 from .errors import ParameterError
+from .kernel.userdata import SENSOR_NAMES as SENSOR_NAMES  # the law inputs, in kernel order
+from .kernel.userdata import FaultSlot
 from .units import G
 
 SENSOR_MODELS = ("ideal", "realistic")
 
-SENSOR_NAMES = ("stroke", "stroke_rate", "abs_vel", "floor_vel", "floor_accel")
-"""A control law's measured inputs, in the kernel's order (seatmj.faults.SENSORS)."""
 
 SAMPLE_RATE_HZ = 1000.0
 """Controller sample rate [Hz] (issue 15: "for example 1 kHz")."""
@@ -165,3 +168,62 @@ def ideal_limit(seed: int = 0) -> SensorModel:
         amplifier_tau_s=0.0,
         seed=seed,
     )
+
+
+# --- compiled: the sensor model at one controller sample (the kernel's step) ----------
+
+
+@njit(cache=True, error_model="numpy")
+def _uniform(ud, i):
+    """A uniform number in (0, 1] from the 48-bit LCG (drand48's constants) in ud[i]."""
+    x = np.uint64(ud[i])
+    x = (x * np.uint64(25214903917) + np.uint64(11)) & np.uint64(281474976710655)
+    ud[i] = float(x)  # < 2^48: exact in a double
+    return (float(x) + 1.0) / 281474976710656.0
+
+
+@njit(cache=True, error_model="numpy")
+def _normal_pair(ud, fb):
+    """Two independent standard normal numbers (Box-Muller), deterministic per run."""
+    r = math.sqrt(-2.0 * math.log(_uniform(ud, fb + FaultSlot.FS_RNG)))
+    phi = 2.0 * math.pi * _uniform(ud, fb + FaultSlot.FS_RNG)
+    return r * math.cos(phi), r * math.sin(phi)
+
+
+@njit(cache=True, error_model="numpy")
+def estimate(ud, fb, t, stroke, rate, v_seat, v0, a0):
+    """Realistic sensors at one controller sample (seatmj.sensors has the model).
+
+    Returns the law's inputs ``(stroke, rate, abs_vel, floor_vel, floor_accel)``:
+    accelerometers read the mean acceleration over the sample period plus bias and
+    noise; each velocity is the accelerometer high-passed and integrated by a leaky
+    integrator at the same corner (``s / (s + w_c)^2``: the bias does not pass);
+    the stroke rate is the noisy stroke differentiated and low-passed.
+    """
+    e = fb + FaultSlot.FS_EST
+    b_s, b_f = ud[fb + FaultSlot.FS_BIAS_SEAT], ud[fb + FaultSlot.FS_BIAS_FLOOR]
+    if ud[fb + FaultSlot.FS_INIT] == 0.0:  # filters start settled on the true state
+        ud[fb + FaultSlot.FS_INIT] = 1.0
+        ud[e], ud[e + 1], ud[e + 2], ud[e + 3] = v_seat, v0, b_s, b_f
+        ud[e + 4], ud[e + 5], ud[e + 6], ud[e + 7] = 0.0, 0.0, v_seat, v0
+        ud[e + 8], ud[e + 9] = stroke, rate
+        ud[fb + FaultSlot.FS_T_LAST] = t
+        return stroke, rate, v_seat, v0, a0 + b_f
+    h = t - ud[fb + FaultSlot.FS_T_LAST]
+    ud[fb + FaultSlot.FS_T_LAST] = t
+    n1, n2 = _normal_pair(ud, fb)
+    n3, n4 = _normal_pair(ud, fb)
+    sig = ud[fb + FaultSlot.FS_ACC_SIGMA]
+    alpha = ud[fb + FaultSlot.FS_HP]
+    acc_s = (v_seat - ud[e]) / h + b_s + sig * n1
+    acc_f = (v0 - ud[e + 1]) / h + b_f + sig * n2
+    hp_s = alpha * (ud[e + 4] + acc_s - ud[e + 2])
+    hp_f = alpha * (ud[e + 5] + acc_f - ud[e + 3])
+    vs = alpha * ud[e + 6] + h * hp_s
+    vf = alpha * ud[e + 7] + h * hp_f
+    x = stroke + ud[fb + FaultSlot.FS_X_SIGMA] * n3
+    vr = ud[e + 9] + ud[fb + FaultSlot.FS_LP] * ((x - ud[e + 8]) / h - ud[e + 9])
+    ud[e], ud[e + 1], ud[e + 2], ud[e + 3] = v_seat, v0, acc_s, acc_f
+    ud[e + 4], ud[e + 5], ud[e + 6], ud[e + 7] = hp_s, hp_f, vs, vf
+    ud[e + 8], ud[e + 9] = x, vr
+    return x, vr, vs, vf, a0 + b_f + sig * n4

@@ -1,0 +1,48 @@
+"""LLVM-level helpers of the compiled kernel: addresses as pointers, calls through them."""
+
+from __future__ import annotations
+
+from llvmlite import ir
+from numba import types
+from numba.extending import intrinsic
+
+
+@intrinsic
+def as_f64_ptr(typingctx, address):
+    """Reinterpret an integer address as a ``double*`` (LLVM inttoptr)."""
+    sig = types.CPointer(types.float64)(types.int64)
+
+    def codegen(context, builder, signature, args):
+        return builder.inttoptr(args[0], context.get_value_type(signature.return_type))
+
+    return sig, codegen
+
+
+@intrinsic
+def call_law(typingctx, address, t, stroke, rate, rel_vel, abs_vel, floor_vel, floor_accel, p):
+    """Call the law whose C callback is at ``address`` (``seatmj.laws.base.LAW_SIGNATURE``)."""
+    f64 = types.float64
+    sig = f64(types.int64, f64, f64, f64, f64, f64, f64, f64, types.CPointer(f64))
+
+    def codegen(context, builder, signature, args):
+        double = ir.DoubleType()
+        fnty = ir.FunctionType(double, [double] * 7 + [double.as_pointer()])
+        fn = builder.inttoptr(args[0], fnty.as_pointer())
+        return builder.call(fn, args[1:])
+
+    return sig, codegen
+
+
+@intrinsic
+def call_observer(typingctx, address, dt, resisting, lagged, floor_accel, p):
+    """Call a law's observer at ``address`` (``seatmj.laws.base.OBSERVER_SIGNATURE``)."""
+    f64 = types.float64
+    sig = f64(types.int64, f64, f64, f64, f64, types.CPointer(f64))
+
+    def codegen(context, builder, signature, args):
+        double = ir.DoubleType()
+        fnty = ir.FunctionType(double, [double] * 4 + [double.as_pointer()])
+        fn = builder.inttoptr(args[0], fnty.as_pointer())
+        return builder.call(fn, args[1:])
+
+    return sig, codegen

@@ -1,0 +1,220 @@
+"""The run's ``mjData.userdata``: one ordered list of ``(name, width)`` fields.
+
+Each run writes everything the compiled control step needs -- its parameters,
+its state, the addresses of its law and step log -- into its own userdata, so
+that one process-global callback serves every run (docs/physics.md 8).  The
+slots are generated from :data:`FIELDS` (and the fault/sensor block from
+:data:`FAULT_FIELDS`): nothing is numbered by hand.  :class:`Slot` and
+:class:`FaultSlot` are IntEnums, which numba compiles as constants.
+
+The block layout, in order: the header fields, then ``FLOOR_COEF`` (one
+coefficient per body or dof, ``max(nbody, nv)`` wide), then the fault and
+sensor block at :func:`fault_base` (its offsets relative to that base).
+"""
+
+from __future__ import annotations
+
+from enum import IntEnum
+
+LAW_MAX_PARAMS = 32
+"""Largest parameter block of a law (its parameters and any state it keeps)."""
+
+FIELDS = (
+    # header
+    ("MAGIC", 1),  # MAGIC_VALUE marks a userdata block written by encode()
+    ("ERR", 1),  # error code written by the kernel (0: ok)
+    ("NQ", 1),
+    ("NV", 1),
+    ("NU", 1),
+    ("NBODY", 1),
+    ("DT", 1),  # timestep [s]
+    # excitation (seatmj.excitation): kind, parameters, floor velocity of integrated ones
+    ("EXC_KIND", 1),
+    ("EXC_P", 6),
+    ("S_VFLOOR", 1),  # [m/s]
+    # the control law (seatmj.laws): its callback, its kind of output, its inputs
+    ("LAW_STEP", 1),  # address of the law's C callback
+    ("LAW_OBSERVER", 1),  # address of its observer's callback (0: none)
+    ("LAW_CRASH", 1),  # 1: a crash law (a load signed against the piston; safe yield)
+    ("LAW_CURRENT", 1),  # 1: the law sets the current [A] (MREA: the yield [N]) directly
+    ("LAW_SENSORS", 1),  # bit mask (1 << SEN_*) of the measured inputs it reads
+    ("LAW_P", LAW_MAX_PARAMS),  # its parameter block p
+    # damper (seatmj.damper)
+    ("DMP_KIND", 1),  # DMP_FITS / DMP_MREA
+    ("FY3", 1),  # seat-level cubic yield coefficients (times n_dampers) [N]
+    ("FY2", 1),
+    ("FY1", 1),
+    ("FY0", 1),
+    ("CP3", 1),  # seat-level cubic viscous coefficients [N s/m]
+    ("CP2", 1),
+    ("CP1", 1),
+    ("CP0", 1),
+    ("V_EPS", 1),  # tanh velocity scale [m/s]
+    ("I_MAX", 1),  # largest current [A] (MREA: largest yield [N])
+    ("LAG_A", 1),  # lag coefficient per step [-]
+    ("MREA_CP", 1),  # MREA viscous floor [N s/m]
+    ("MREA_TAU", 1),  # MREA lag tau [s] (Eq. 3.3)
+    ("S_FILT", 1),  # lagged desired force [N]
+    # explicit Coulomb friction
+    ("FRIC_F", 1),  # [N]
+    ("FRIC_W", 1),  # tanh width [m/s]
+    ("FRIC_DOF", 1),
+    # model indices (KernelPorts)
+    ("PISTON_QPOS", 1),
+    ("PISTON_DOF", 1),
+    ("SEAT_DOF", 1),
+    ("SEAT_DOF2", 1),  # second dof of the seat's vertical velocity (-1: none)
+    ("DAMPER_ACT", 1),
+    ("STROKE_SIGN", 1),  # stroke (compression) = STROKE_SIGN * qpos[piston]
+    ("LOGGED_DOF", 1),  # dof whose constraint force the log records
+    # end stop (Eq. 1.15; seatmj.crash): [m], [N/m], [N/m^3]; on its own joint when
+    # STOP_SIGN != 0: stroke = STOP_SIGN * (qpos[STOP_QPOS] - STOP_REF)
+    ("STOP_Z", 1),
+    ("STOP_K1", 1),
+    ("STOP_K3", 1),
+    ("STOP_QPOS", 1),
+    ("STOP_DOF", 1),
+    ("STOP_REF", 1),
+    ("STOP_SIGN", 1),
+    ("S_STOP", 1),  # last end-stop force [N]
+    # biodynamic occupant (Eqs. 1.5-1.14; seatmj.biodynamic)
+    ("BIO", 1),  # BIO_ABSOLUTE or BIO_CHAIN (0: none)
+    ("BIO_DOF", 4),  # pelvis, torso, viscera, head dofs
+    ("BIO_M", 4),  # M2..M5 [kg]
+    ("BIO_K2C", 1),  # [N/m]
+    ("BIO_C2C", 1),  # [N s/m]
+    ("BIO_K4", 1),  # [N/m]
+    ("BIO_K5", 1),  # [N/m]
+    ("BIO_ZETA", 4),  # zeta2..zeta5
+    ("BIO_K2_COEF", 1),  # K2 = coef (z2 - z1)^2 [N/m^3]
+    ("BIO_K3", 3),  # K3 polynomial a0, a1, a2 below BIO_K3_LIMIT
+    ("BIO_K3_LIMIT", 1),
+    ("BIO_K3_BEYOND", 1),
+    ("BIO_UNILATERAL", 1),  # 1: the seat interface carries compression only
+    ("S_LUMBAR", 1),  # last lumbar load [N]
+    # step log
+    ("LOG_PTR", 1),
+    ("LOG_CAP", 1),
+    ("LOG_N", 1),
+    # floor frame
+    ("FLOOR_MODE", 1),  # FLOOR_BODY: xfrc_applied per body; FLOOR_DOF: constant qfrc per dof
+    ("FLOOR_COEF", 0),  # FLOOR_BODY: nbody masses [kg]; FLOOR_DOF: nv coefficients [kg]
+)
+
+# --- faults and sensors (seatmj.faults, seatmj.sensors) ------------------------------
+SENSOR_NAMES = ("stroke", "stroke_rate", "abs_vel", "floor_vel", "floor_accel")
+"""A control law's measured inputs, in the kernel's order (seatmj.sensors, seatmj.faults)."""
+SEN_STROKE, SEN_RATE, SEN_ABS_VEL, SEN_FLOOR_VEL, SEN_FLOOR_ACCEL = range(len(SENSOR_NAMES))
+N_SENSORS = len(SENSOR_NAMES)
+MAX_FAULTS = 8
+MAX_EVENTS = 64
+EVENT_WIDTH = 4  # time [s], event kind, fault index or reason, sensor (-1: none)
+FS_EST_SIZE = 10
+
+FAULT_FIELDS = (
+    # configuration
+    ("FS_MODE", 1),  # SENSORS_IDEAL / SENSORS_REALISTIC
+    ("FS_PERIOD", 1),  # controller sample period [s] (realistic)
+    ("FS_ACC_SIGMA", 1),  # accelerometer noise per sample [m/s^2]
+    ("FS_BIAS_SEAT", 1),  # accelerometer biases [m/s^2]
+    ("FS_BIAS_FLOOR", 1),
+    ("FS_HP", 1),  # high-pass / leaky-integrator coefficient exp(-w_c T) [-]
+    ("FS_LP", 1),  # stroke-rate low-pass coefficient 1 - exp(-w_lp T) [-]
+    ("FS_X_SIGMA", 1),  # stroke sensor noise per sample [m]
+    ("FS_AMP_A", 1),  # current amplifier lag coefficient per physics step [-]
+    ("FS_COIL_TAU", 1),  # coil current decay time constant on power loss [s]
+    ("FS_SAFE", 1),  # crash laws' safe yield on a sensor fallback [N]
+    ("FS_STALE", 1),  # a measurement older than this is stale [s]
+    ("FS_STUCK_N", 1),  # this many identical samples in a row: stuck (0: no check)
+    ("FS_RNG", 1),  # noise generator state (48-bit LCG, exact in a double)
+    ("FS_NFAULT", 1),
+    ("FS_FAULTS", 4 * MAX_FAULTS),  # MAX_FAULTS x (kind, time [s], sensor, duration [s])
+    # state
+    ("FS_INIT", 1),  # estimators initialised
+    ("FS_NEXT", 1),  # next sample time [s]
+    ("FS_T_LAST", 1),  # last sample time [s]
+    ("FS_MEAS", N_SENSORS),  # the law's held inputs, one per sensor
+    ("FS_FRESH", N_SENSORS),  # time of each input's last fresh sample [s]
+    ("FS_SAME", N_SENSORS),  # identical samples in a row, per input
+    ("FS_HELD", N_SENSORS),  # a stuck input's frozen value
+    ("FS_EST", FS_EST_SIZE),  # estimator state (seatmj.sensors)
+    ("FS_DES_HOLD", 1),  # the law's demand held between samples [N]
+    ("FS_CUR_HOLD", 1),  # the law's current held between samples [A]
+    ("FS_I_ACT", 1),  # current amplifier output [A]
+    ("FS_I_LAST", 1),  # current delivered at the last step [A]
+    ("FS_PL_ON", 1),  # power lost
+    ("FS_PL_T", 1),  # when [s]
+    ("FS_PL_I0", 1),  # the current then [A]
+    ("FS_FALLBACK", 1),  # 1 while a law runs on its safe state
+    ("FS_ACTIVE", MAX_FAULTS),  # per fault: 1 once started, 2 once ended
+    ("FS_NEVENT", 1),
+    ("FS_LOST", 1),  # events that did not fit
+    ("FS_EVENTS", EVENT_WIDTH * MAX_EVENTS),
+)
+
+
+def _offsets(fields) -> tuple[dict[str, int], int]:
+    offsets, at = {}, 0
+    for name, width in fields:
+        if name in offsets:
+            raise ValueError(f"userdata field {name} twice")
+        offsets[name] = at
+        at += width
+    return offsets, at
+
+
+Slot = IntEnum("Slot", _offsets(FIELDS)[0])
+"""Index of each header field in ``userdata``."""
+FaultSlot = IntEnum("FaultSlot", _offsets(FAULT_FIELDS)[0])
+"""Index of each fault/sensor field relative to :func:`fault_base`."""
+HEADER_SIZE = int(Slot.FLOOR_COEF)
+FAULT_BLOCK_SIZE = _offsets(FAULT_FIELDS)[1]
+
+MAGIC_VALUE = 7.3575e12  # an unlikely double: the kernel leaves other data alone
+DMP_FITS, DMP_MREA = 0, 1
+FLOOR_BODY, FLOOR_DOF = 0, 1
+BIO_ABSOLUTE, BIO_CHAIN = 1, 2  # bodies on world slides / a chain of relative slides
+FK_POWER_LOSS, FK_NAN, FK_STUCK, FK_DROPOUT = 1, 2, 3, 4  # fault kinds
+RSN_NONFINITE, RSN_STALE, RSN_STUCK = 1, 2, 3  # why a law fell back
+EV_FAULT, EV_FAULT_END, EV_FALLBACK, EV_RESUME = 1, 2, 3, 4  # event kinds
+SENSORS_IDEAL, SENSORS_REALISTIC = 0, 1
+
+ERR_OK = 0
+ERR_NONFINITE = 1
+ERR_LOG_FULL = 2
+ERROR_MESSAGES = {
+    ERR_NONFINITE: "the control law produced a non-finite force (the run diverged)",
+    ERR_LOG_FULL: "the step log overflowed (internal error: batch larger than the log)",
+}
+
+LOG_COLUMNS = (
+    "time",
+    "floor_accel",
+    "floor_vel",
+    "desired_force",
+    "current",  # [A]; for the MREA: its yield force [N]
+    "damper_force",
+    "lumbar_load",
+    "stop_force",
+    "constraint_force",  # qfrc_constraint[LOGGED_DOF] of the *previous* step
+)
+LOG_WIDTH = len(LOG_COLUMNS)
+
+
+def fault_base(nbody: int, nv: int) -> int:
+    """Index of the fault/sensor block: just after the FLOOR_COEF array."""
+    return HEADER_SIZE + max(nbody, nv)
+
+
+def userdata_size(nbody: int, nv: int) -> int:
+    """``nuserdata`` a model with ``nbody`` bodies and ``nv`` dofs needs for the kernel."""
+    return fault_base(nbody, nv) + FAULT_BLOCK_SIZE
+
+
+def __getattr__(name: str):
+    """``layout.DT`` etc.: the slots by name (``Slot.DT``, ``FaultSlot.FS_MODE``)."""
+    if name in Slot.__members__:
+        return Slot[name]
+    if name in FaultSlot.__members__:
+        return FaultSlot[name]
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

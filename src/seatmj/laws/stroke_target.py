@@ -1,0 +1,418 @@
+"""The stroke-target law: seatmj's own "optimal energy absorber" (docs/physics.md 3).
+
+Every update it predicts the rest of the drop with a two-mass model of the occupied
+seat -- the seat pan (m_s) and the occupant (m_o = M - m_s) on the cushion (k_c,
+c_c) -- and bisects for the constant absorber load that makes the seat's largest
+further stroke equal the stroke left.  The floor's deceleration ahead is the
+symmetric triangle through its present value and slope.  The absorber delivers the
+larger of the load and its viscous floor Cp u while stroking and holds the seat
+while the forces on it stay below the load; with a lag tau (Eq. 3.3) its force
+moves from the present lagged value to the load as exp(-t / tau).
+
+The law keeps state in its parameter block (after its seven parameters, the
+damper's viscous floor and lag and the timestep): an observer of the occupied
+seat's mean stroke and rate (:func:`stroke_target_observer`, run by the kernel
+after every step), the floor acceleration and time of the last update, the next
+update time and the load held until then.  ``StrokeTarget.load`` and
+``StrokeTarget.predicted_stroke`` are an independent plain-Python twin of the
+predictor (no early stop), kept as the tests' oracle.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import ClassVar
+
+from numba import njit
+
+from ..damper import MREA
+from ..errors import ParameterError
+from ..occupants import CUSHION_N_PER_M, CUSHION_N_S_PER_M
+from ..units import G
+from .base import JIT_OPTIONS, compiled_law, compiled_observer, positive
+from .load_limiting import ALPHA_VLEA, CrashLaw
+
+STROKE_TARGET_PERIOD_S = 1e-3
+"""Default update period of the stroke-target law [s] (1 kHz; seatmj default).  Its
+prediction is the costly part of a step; the held load changes by a fraction of
+a percent per period, and the MREA's own response (Eq. 3.3) is milliseconds."""
+PREDICT_STEP_S = 5e-4
+"""Stroke-target predictor step [s] (RK4; the seat's viscous time m_s / Cp is 4.6 ms)."""
+PREDICT_STEPS = 600
+"""Stroke-target predictor horizon in steps (0.3 s: past every pulse and rebound)."""
+LOAD_BISECTIONS = 24
+"""Bisections of the stroke-target load on [0, cap]: cap / 2^24, below 1 N."""
+
+
+# the parameter block: the seven parameters, then these
+P_CP, P_TAU, P_DT = 7, 8, 9  # the MREA's viscous floor [N s/m], its lag [s], timestep [s]
+S_COM_STROKE, S_COM_RATE = 10, 11  # observer: occupied seat's mean stroke [m], rate [m/s]
+S_AF_PREV, S_T_PREV = 12, 13  # floor acceleration [m/s^2] and time [s] of the last update
+S_NEXT, S_HOLD, S_F_NOW = 14, 15, 16  # next update [s], load held [N], lagged load [N]
+BLOCK_SIZE = 17
+
+
+@njit(**JIT_OPTIONS)
+def _floor_ahead(t, a_f, slope, t_peak, t_end):
+    """Predicted floor deceleration [m/s^2] ``t`` [s] from now (the triangle ahead)."""
+    if t >= t_end:
+        return 0.0
+    if t <= t_peak:
+        return a_f + slope * t
+    return (a_f + slope * t_peak) * (t_end - t) / (t_end - t_peak)
+
+
+@njit(**JIT_OPTIONS)
+def _triangle_ahead(a_floor, v_floor_down, slope):
+    """``(a_f, slope, t_peak, t_end)`` of the floor pulse ahead.
+
+    Rising at ``slope`` [m/s^3] (when > 0) to the peak ``a_p = sqrt(slope v_f +
+    a_f^2 / 2)`` that removes the remaining floor speed ``v_f``, then falling at
+    the same slope; when not rising, falling linearly from ``a_f`` to zero while
+    removing ``v_f``; nothing ahead once the floor has stopped.
+    """
+    a_f, v_f = max(a_floor, 0.0), max(v_floor_down, 0.0)
+    if a_f <= 0.0 or v_f <= 0.0:
+        return 0.0, 0.0, 0.0, 0.0
+    if slope > 0.0:
+        a_p = math.sqrt(slope * v_f + 0.5 * a_f * a_f)
+        t_peak = (a_p - a_f) / slope
+        return a_f, slope, t_peak, t_peak + a_p / slope
+    return a_f, 0.0, 0.0, 2.0 * v_f / a_f
+
+
+@njit(**JIT_OPTIONS)
+def _two_mass_accel(t, u, d, w, load, floor, model):
+    """Relative accelerations ``(du/dt, dw/dt)`` of the predicted occupied seat.
+
+    ``u`` seat stroking rate, ``d`` cushion compression (occupant stroke minus
+    seat stroke), ``w = dd/dt``; ``floor = (a_f, slope, t_peak, t_end)``,
+    ``model = (m_s, m_o, k_c, c_c, cp, f_now, tau)``; ``m_o = 0``: no occupant
+    (one mass); ``f_now`` the absorber's present lagged load [N].
+    """
+    m_s, m_o, k_c, c_c, cp, f_now, tau = model
+    if tau > 0.0:
+        load = load + (f_now - load) * math.exp(-t / tau)
+    a = _floor_ahead(t, floor[0], floor[1], floor[2], floor[3])
+    f_c = max(k_c * d + c_c * w, 0.0) if (m_o > 0.0 and d > 0.0) else 0.0
+    if u > 0.0:
+        acc_s = a + (f_c - max(load, cp * u)) / m_s
+    else:  # at rest: the absorber holds the seat up to the load
+        drive = m_s * a + f_c
+        acc_s = (drive - load) / m_s if drive > load else 0.0
+    if m_o <= 0.0:
+        return acc_s, 0.0
+    return acc_s, a - f_c / m_o - acc_s
+
+
+@njit(**JIT_OPTIONS)
+def _predicted_stroke(load, u, d, w, floor, model):
+    """Largest further seat stroke [m] with the absorber at ``load`` [N] from now.
+
+    RK4 over ``PREDICT_STEPS`` of ``PREDICT_STEP_S`` (the rate kept >= 0); it
+    ends early once the pulse is over, the seat has stopped and the cushion is
+    relaxing (the occupant moving away from the seat).
+    """
+    return _stroke_beyond(load, u, d, w, floor, model, math.inf)
+
+
+@njit(**JIT_OPTIONS)
+def _stroke_beyond(load, u, d, w, floor, model, limit):
+    """:func:`_predicted_stroke`, stopped as soon as the stroke exceeds ``limit`` [m].
+
+    The stroke never decreases, so ``_stroke_beyond(..., limit) > limit`` exactly
+    when ``_predicted_stroke(...) > limit``: the law's bisection asks only that
+    and need not integrate the rest of a drop that already overshoots (issue 10).
+    """
+    h = PREDICT_STEP_S
+    x, t = 0.0, 0.0  # x never decreases (u >= 0): its last value is its largest
+    for _ in range(PREDICT_STEPS):
+        a1, b1 = _two_mass_accel(t, u, d, w, load, floor, model)
+        u2, d2, w2 = max(u + 0.5 * h * a1, 0.0), d + 0.5 * h * w, w + 0.5 * h * b1
+        a2, b2 = _two_mass_accel(t + 0.5 * h, u2, d2, w2, load, floor, model)
+        u3, d3, w3 = max(u + 0.5 * h * a2, 0.0), d + 0.5 * h * w2, w + 0.5 * h * b2
+        a3, b3 = _two_mass_accel(t + 0.5 * h, u3, d3, w3, load, floor, model)
+        u4, d4, w4 = max(u + h * a3, 0.0), d + h * w3, w + h * b3
+        a4, b4 = _two_mass_accel(t + h, u4, d4, w4, load, floor, model)
+        x += h * (u + 2.0 * u2 + 2.0 * u3 + u4) / 6.0
+        u = max(u + h * (a1 + 2.0 * a2 + 2.0 * a3 + a4) / 6.0, 0.0)
+        d += h * (w + 2.0 * w2 + 2.0 * w3 + w4) / 6.0
+        w += h * (b1 + 2.0 * b2 + 2.0 * b3 + b4) / 6.0
+        t += h
+        if x > limit:
+            break
+        if t > floor[3] and u <= 0.0 and w <= 0.0:
+            break
+    return x
+
+
+@njit(**JIT_OPTIONS)
+def stroke_target_load(
+    params, cp, tau, f_now, stroke, rate, com_stroke, com_rate, a_floor, v_floor_down, slope
+):
+    """The stroke-target law at one update: the load [N] it asks for.
+
+    ``params = (M, target, cap, period, m_s, k_c, c_c)`` as
+    :meth:`StrokeTarget.params`; ``cp`` the absorber's
+    viscous floor [N s/m], ``tau`` its lag [s] and ``f_now`` its present
+    (lagged) load [N]; ``stroke``/``rate`` the seat's, ``com_stroke``/
+    ``com_rate`` the occupied seat's mean (compression, [m], [m/s]);
+    ``slope`` the floor deceleration's rate [m/s^3].  Zero when the viscous
+    floor alone stops the seat in time, the cap when even the cap would not.
+    """
+    mass, target, cap = params[0], params[1], params[2]
+    m_s = min(params[4], mass)
+    m_o = mass - m_s
+    model = (m_s, m_o, params[5], params[6], cp, f_now, tau)
+    if m_o > 0.0:  # the occupant's stroke and rate from the mean and the seat's
+        d = (mass * com_stroke - m_s * stroke) / m_o - stroke
+        w = (mass * com_rate - m_s * rate) / m_o - rate
+    else:
+        d, w = 0.0, 0.0
+    u = max(rate, 0.0)
+    floor = _triangle_ahead(a_floor, v_floor_down, slope)
+    remaining = max(target - stroke, 1e-9)
+    if _stroke_beyond(0.0, u, d, w, floor, model, remaining) <= remaining:
+        return 0.0
+    if _stroke_beyond(cap, u, d, w, floor, model, remaining) > remaining:
+        return cap
+    lo, hi = 0.0, cap
+    for _ in range(LOAD_BISECTIONS):
+        mid = 0.5 * (lo + hi)
+        if _stroke_beyond(mid, u, d, w, floor, model, remaining) > remaining:
+            lo = mid
+        else:
+            hi = mid
+    return hi
+
+
+
+
+@compiled_law
+def stroke_target(t, stroke, rate, rel_vel, abs_vel, floor_vel, floor_accel, p):
+    """The stroke-target law as a sampled controller: a new load every period ``p[3]``.
+
+    The occupied seat's mean stroke and rate come from the observer
+    (:func:`stroke_target_observer`); the floor deceleration's slope is its
+    change since the last update.
+    """
+    if t >= p[S_NEXT] - 0.5 * p[P_DT]:
+        slope = (floor_accel - p[S_AF_PREV]) / (t - p[S_T_PREV]) if t > p[S_T_PREV] else 0.0
+        p[S_AF_PREV] = floor_accel
+        p[S_T_PREV] = t
+        params = (p[0], p[1], p[2], p[3], p[4], p[5], p[6])
+        p[S_HOLD] = stroke_target_load(
+            params,
+            p[P_CP],
+            p[P_TAU],
+            p[S_F_NOW],
+            stroke,
+            rate,
+            p[S_COM_STROKE],
+            p[S_COM_RATE],
+            floor_accel,
+            -floor_vel,
+            slope,
+        )
+        p[S_NEXT] += p[3]
+    return p[S_HOLD]
+
+
+@compiled_observer
+def stroke_target_observer(dt, resisting, lagged, floor_accel, p):
+    """Observer of the occupied seat's mean motion ``du/dt = a0 - F/M`` (the floor
+    accelerometer and the absorber's own resisting force [N]; the occupant's forces
+    are internal to the occupied seat), and the absorber's present lagged load."""
+    p[S_COM_STROKE] += dt * p[S_COM_RATE]
+    a_obs = floor_accel if math.isfinite(floor_accel) else 0.0
+    p[S_COM_RATE] += dt * (a_obs - resisting / p[0])
+    p[S_F_NOW] = abs(lagged)
+    return 0.0
+
+
+@dataclass(frozen=True)
+class StrokeTarget(CrashLaw):
+    """Stroke-targeting law: the smallest constant absorber load that ends the seat's
+    stroke at ``target_m``, capped at ``cap_n`` (default the VLEA load, 14.5 g of
+    the mass: it never asks for more than the load limiter would).
+
+    Every ``period_s`` it predicts the rest of the drop with a two-mass model of
+    the occupied seat -- the seat pan (``seat_mass_kg``) and the occupant (the
+    rest of ``mass_kg``) on the cushion -- from what it measures: the seat's
+    stroke and rate, the floor's deceleration and its slope (continued as a
+    symmetric triangle that removes the floor's remaining speed), and the
+    occupied seat's mean motion, observed as ``du/dt = a0 - F/M`` from the
+    floor and the absorber's own force.  The absorber is modelled as it is:
+    the larger of the load and its viscous floor ``Cp u`` while stroking,
+    holding the seat while the forces on it stay below the load, its force
+    reaching the load through its lag (Eq. 3.3) from where it is.  The load is
+    found by bisection and held until the next update.
+
+    Attributes:
+        mass_kg: occupied seat mass M [kg] (weight sensor).
+        target_m: stroke at which the seat should stop [m].
+        cap_n: largest load asked [N] (None: 14.5 g M).
+        period_s: update period [s].
+        seat_mass_kg: the stroking seat pan's own mass [kg]; None: no occupant
+            model (one rigid mass, as with the lumped occupant).
+        cushion_n_per_m, cushion_n_s_per_m: the cushion the law assumes
+            between seat and occupant [N/m], [N s/m] (Table 1.1).
+    """
+
+    mass_kg: float
+    target_m: float
+    cap_n: float | None = None
+    period_s: float = STROKE_TARGET_PERIOD_S
+    seat_mass_kg: float | None = None
+    cushion_n_per_m: float = CUSHION_N_PER_M
+    cushion_n_s_per_m: float = CUSHION_N_S_PER_M
+    name: ClassVar[str] = "stroke-target"
+    inputs: ClassVar[tuple[str, ...]] = ("stroke", "stroke_rate", "floor_vel", "floor_accel")
+    step: ClassVar = stroke_target
+    observer: ClassVar = stroke_target_observer
+    summary: ClassVar[str] = "smallest load that ends the stroke at the target (seatmj's own)"
+
+    def __post_init__(self) -> None:
+        positive("mass", self.mass_kg, "kg")
+        positive("target stroke", self.target_m, "m")
+        positive("stroke-target update period", self.period_s, "s")
+        if self.cap_n is not None:
+            positive("stroke-target cap", self.cap_n, "N")
+        if self.seat_mass_kg is not None:
+            positive("seat pan mass", self.seat_mass_kg, "kg")
+            if not self.seat_mass_kg <= self.mass_kg:
+                raise ParameterError(
+                    f"seat pan mass {self.seat_mass_kg} kg exceeds the occupied seat's {self.mass_kg} kg"
+                )
+        positive("cushion stiffness", self.cushion_n_per_m, "N/m")
+        if not self.cushion_n_s_per_m >= 0:
+            raise ParameterError(f"cushion damping must be >= 0, got {self.cushion_n_s_per_m}")
+
+    @property
+    def cap(self) -> float:
+        return self.cap_n if self.cap_n is not None else ALPHA_VLEA * G * self.mass_kg
+
+    def params(self) -> tuple[float, ...]:
+        seat = self.seat_mass_kg if self.seat_mass_kg is not None else self.mass_kg
+        return (
+            self.mass_kg,
+            self.target_m,
+            self.cap,
+            self.period_s,
+            seat,
+            self.cushion_n_per_m,
+            self.cushion_n_s_per_m,
+        )
+
+    def block(self, damper, timestep_s: float) -> tuple[float, ...]:
+        """Parameters, the MREA's viscous floor and lag (0 for another damper), the
+        timestep, then the state (zero at the start)."""
+        cp, tau = (damper.cp, damper.tau_s) if isinstance(damper, MREA) else (0.0, 0.0)
+        return (*self.params(), cp, tau, timestep_s) + (0.0,) * (BLOCK_SIZE - 10)
+
+    def command(self, inputs):
+        raise ParameterError(
+            "the stroke-target law keeps an observer's state; it runs in the compiled kernel only"
+        )
+
+    def predicted_stroke(
+        self, load, rate, compression, compression_rate, floor, cp, tau=0.0, f_now=0.0
+    ) -> float:
+        """Largest further seat stroke [m] with the absorber asked for ``load`` [N] from
+        now (the readable twin of :func:`_predicted_stroke`).  ``compression`` is
+        the occupant's stroke minus the seat's [m]; ``floor = (a_f, slope, t_peak,
+        t_end)`` the pulse ahead [m/s^2, m/s^3, s, s]; with a lag ``tau`` [s] the
+        absorber's force moves from its present ``f_now`` [N] to the load."""
+        asked = load
+        m_s = self.params()[4]
+        m_o = self.mass_kg - m_s
+        k_c, c_c = self.cushion_n_per_m, self.cushion_n_s_per_m
+        a_f, slope, t_peak, t_end = floor
+
+        def floor_at(t):
+            if t >= t_end:
+                return 0.0
+            if t <= t_peak:
+                return a_f + slope * t
+            return (a_f + slope * t_peak) * (t_end - t) / (t_end - t_peak)
+
+        def accel(t, u, d, w):
+            load = asked + (f_now - asked) * math.exp(-t / tau) if tau > 0 else asked
+            a = floor_at(t)
+            f_c = max(k_c * d + c_c * w, 0.0) if (m_o > 0 and d > 0) else 0.0
+            if u > 0:
+                acc_s = a + (f_c - max(load, cp * u)) / m_s
+            else:
+                drive = m_s * a + f_c
+                acc_s = (drive - load) / m_s if drive > load else 0.0
+            return acc_s, (a - f_c / m_o - acc_s) if m_o > 0 else 0.0
+
+        h = PREDICT_STEP_S
+        u, d, w = max(rate, 0.0), compression, compression_rate
+        x = t = 0.0  # x never decreases (u >= 0): its last value is its largest
+        for _ in range(PREDICT_STEPS):
+            a1, b1 = accel(t, u, d, w)
+            u2, d2, w2 = max(u + h / 2 * a1, 0.0), d + h / 2 * w, w + h / 2 * b1
+            a2, b2 = accel(t + h / 2, u2, d2, w2)
+            u3, d3, w3 = max(u + h / 2 * a2, 0.0), d + h / 2 * w2, w + h / 2 * b2
+            a3, b3 = accel(t + h / 2, u3, d3, w3)
+            u4, d4, w4 = max(u + h * a3, 0.0), d + h * w3, w + h * b3
+            a4, b4 = accel(t + h, u4, d4, w4)
+            x += h * (u + 2 * u2 + 2 * u3 + u4) / 6
+            u = max(u + h * (a1 + 2 * a2 + 2 * a3 + a4) / 6, 0.0)
+            d += h * (w + 2 * w2 + 2 * w3 + w4) / 6
+            w += h * (b1 + 2 * b2 + 2 * b3 + b4) / 6
+            t += h
+            if t > t_end and u <= 0 and w <= 0:
+                break
+        return x
+
+    @staticmethod
+    def floor_ahead(a_floor: float, v_floor_down: float, slope: float) -> tuple:
+        """``(a_f, slope, t_peak, t_end)``: the symmetric triangle through the present
+        deceleration ``a_floor`` [m/s^2] and ``slope`` [m/s^3] that removes the floor's
+        remaining downward speed ``v_floor_down`` [m/s] (falling linearly from the
+        present value when not rising; nothing once the floor has stopped)."""
+        a_f, v_f = max(a_floor, 0.0), max(v_floor_down, 0.0)
+        if a_f <= 0 or v_f <= 0:
+            return 0.0, 0.0, 0.0, 0.0
+        if slope > 0:
+            a_p = math.sqrt(slope * v_f + a_f * a_f / 2)
+            return a_f, slope, (a_p - a_f) / slope, (a_p - a_f) / slope + a_p / slope
+        return a_f, 0.0, 0.0, 2 * v_f / a_f
+
+    def load(
+        self, stroke, rate, a_floor, v_floor_down, slope=0.0, cp=0.0, com=None, tau=0.0, f_now=0.0
+    ) -> float:
+        """The load [N] at one update.  ``stroke``/``rate``: the seat's; ``com``: the
+        occupied seat's mean (stroke [m], rate [m/s]), default the seat's own;
+        ``slope`` the floor deceleration's rate [m/s^3]; ``cp`` the absorber's
+        viscous floor [N s/m], ``tau`` its lag [s], ``f_now`` its present load [N]."""
+        com_stroke, com_rate = com if com is not None else (stroke, rate)
+        m_s = self.params()[4]
+        m_o = self.mass_kg - m_s
+        if m_o > 0:
+            d = (self.mass_kg * com_stroke - m_s * stroke) / m_o - stroke
+            w = (self.mass_kg * com_rate - m_s * rate) / m_o - rate
+        else:
+            d = w = 0.0
+        floor = self.floor_ahead(a_floor, v_floor_down, slope)
+        remaining = max(self.target_m - stroke, 1e-9)
+
+        def excess(load):
+            return self.predicted_stroke(load, rate, d, w, floor, cp, tau, f_now) - remaining
+
+        if excess(0.0) <= 0:
+            return 0.0
+        if excess(self.cap) > 0:
+            return self.cap
+        # bisection, not a faster root finder: with the occupant on the cushion the
+        # predicted stroke is not always monotonic in the load (a higher load holds
+        # the seat while the occupant loads the cushion, which pushes back later),
+        # and bisection then picks the same crossing as the kernel's
+        lo, hi = 0.0, self.cap
+        for _ in range(LOAD_BISECTIONS):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if excess(mid) > 0 else (lo, mid)
+        return hi
