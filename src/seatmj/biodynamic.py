@@ -65,8 +65,12 @@ def biodynamic_forces(ud, qvel, qpos, qfrc_applied):
     f23 = k3 * (z3 - z2) + c3 * (w3 - w2)  # on the pelvis (+), on the torso (-)
     # torso - viscera and torso - head
     k4, k5 = ud[Slot.BIO_K4], ud[Slot.BIO_K5]
-    f34 = k4 * (z3 - z4) + 2.0 * ud[Slot.BIO_ZETA + 2] * math.sqrt(m4 * k4) * (w3 - w4)  # on viscera (+)
-    f35 = k5 * (z5 - z3) + 2.0 * ud[Slot.BIO_ZETA + 3] * math.sqrt(m5 * k5) * (w5 - w3)  # on torso (+)
+    f34 = k4 * (z3 - z4) + 2.0 * ud[Slot.BIO_ZETA + 2] * math.sqrt(m4 * k4) * (
+        w3 - w4
+    )  # on viscera (+)
+    f35 = k5 * (z5 - z3) + 2.0 * ud[Slot.BIO_ZETA + 3] * math.sqrt(m5 * k5) * (
+        w5 - w3
+    )  # on torso (+)
     if chain:  # joint-space forces of the elements along each relative slide
         qfrc_applied[i2] += -f12
         qfrc_applied[i3] += -f23

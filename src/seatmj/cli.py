@@ -296,7 +296,8 @@ def _fault_options(args) -> dict:
 def _add_sweep(sub) -> None:
     p = sub.add_parser("sweep", help="stepped-sine transmissibility of a seat")
     _add_seat_args(p)
-    p.add_argument("--control", default="off", help="off, constant, skyhook, groundhook")
+    p.add_argument("--control", default="off", help=_control_help("vibration"))
+    _add_control_param(p)
     p.add_argument("--current", type=finite, default=0.5, help="constant current [A]")
     p.add_argument(
         "--zeta", type=finite, help="replace the off-state damping by this ratio (SDOF seat)"
@@ -345,6 +346,7 @@ def _cmd_sweep(args) -> int:
         freqs = frequency_grid(args.fmin, args.fmax, args.points)
     job = runners.SweepJob(
         **_vibration_seat_options(args),
+        control_params=_control_params(args),
         amplitude_g=args.amplitude_g,
         frequencies_hz=tuple(float(f) for f in freqs),
     )
@@ -399,7 +401,7 @@ def _pair(text: str, what: str) -> tuple[float, float]:
 def _add_ride(sub) -> None:
     p = sub.add_parser("ride", help="ISO 2631-1 ride comfort under cockpit vibration")
     _add_seat_args(p)
-    p.add_argument("--control", default="off", help="off, constant, skyhook, groundhook")
+    p.add_argument("--control", default="off", help=_control_help("vibration", custom=False))
     p.add_argument("--current", type=finite, default=0.5, help="constant current [A]")
     p.add_argument("--zeta", type=finite, help="replace the off-state damping by this ratio")
     p.add_argument("--friction", type=finite, default=None, help="seat Coulomb friction [N]")
@@ -580,9 +582,11 @@ def _add_crash(sub) -> None:
     p.add_argument(
         "--control",
         default=None,
-        help="MREA: passive, constant-yield, vlea, vpea, cla, stroke-target (default: vlea); "
-        "retrofit: off, constant, skyhook, groundhook (default: off)",
+        help="MREA (default vlea) "
+        + _control_help("crash", "vibration")
+        + " (vibration laws: the retrofit, default off)",
     )
+    _add_control_param(p)
     p.add_argument("--occupant", default="50m", help="occupant preset: 5f, 50m, 95m")
     p.add_argument(
         "--occupant-model",
@@ -626,14 +630,45 @@ def _cfc_arg(text: str) -> float | None:
 
 
 def _known_crash_control(args) -> None:
-    from .controllers import CRASH_CONTROLLERS, VIBRATION_CONTROLLERS
+    from . import laws
 
-    known = (*CRASH_CONTROLLERS, *VIBRATION_CONTROLLERS)
-    if args.control is not None and args.control not in known:
+    if args.control is None or laws.is_custom_spec(args.control):
+        return
+    if args.control not in laws.REGISTRY:
         raise SeatmjError(
             f"unknown crash control {args.control!r}; choose one of "
-            f"{', '.join(CRASH_CONTROLLERS)} (MREA) or {', '.join(VIBRATION_CONTROLLERS)} (retrofit)"
+            f"{', '.join(laws.names(laws.CRASH))} (MREA) or "
+            f"{', '.join(laws.names(laws.VIBRATION))} (retrofit), or path/to/file.py:function"
         )
+
+
+# --- control laws: choices and help from the one registry (seatmj.laws) ------------
+
+
+def _control_help(*families: str, custom: bool = True) -> str:
+    """``--control``'s help: the registered laws of ``families`` and a user's own."""
+    from . import laws
+
+    parts = [f"{family}: {laws.help_text(family)}" for family in families]
+    if custom:
+        parts.append("or a user's law path/to/file.py:function (docs/custom_law.md)")
+    return "; ".join(parts)
+
+
+def _add_control_param(p) -> None:
+    p.add_argument(
+        "--control-param",
+        action="append",
+        default=None,
+        metavar="NAME=VALUE",
+        help="a parameter of a user's law (repeatable; p[0], p[1], ... in the order given)",
+    )
+
+
+def _control_params(args) -> tuple:
+    from .laws import parse_control_params
+
+    return parse_control_params(getattr(args, "control_param", None))
 
 
 def _check_pulse_file(args) -> None:
@@ -709,6 +744,7 @@ def _cmd_crash(args) -> int:
         tau_ms=args.tau_ms,
         stroke_m=args.stroke_m,
         cla_z=args.cla_z,
+        control_params=_control_params(args),
         **_fault_options(args),
     )
     _check_pulse_file(args)

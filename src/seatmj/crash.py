@@ -16,7 +16,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from . import kernel
+from . import kernel, laws
 from .controllers import (
     ALPHA_VLEA,
     CRASH_CONTROLLERS,
@@ -493,8 +493,13 @@ CONSTANT_YIELD_N = 5900.0
 """Chapter 2 constant-yield case: 5.9 kN over 2.5 N s/mm (docs/physics.md 7)."""
 
 
-def build_crash_controller(name: str, seat: MreaSeat, cla_z: float | None = None) -> Controller:
-    """A Chapter 3 law (or the stroke-target law) by name for ``seat``."""
+def build_crash_controller(
+    name: str, seat: MreaSeat, cla_z: float | None = None, params=()
+) -> Controller:
+    """A Chapter 3 law (or the stroke-target law) by name for ``seat``, or a user's
+    ``path/to/file.py:function`` with its ``(name, value)`` parameters."""
+    if laws.is_custom_spec(name):
+        return laws.custom(name, family=laws.CRASH, params=params)
     mass_kg = seat.seat_mass_kg
     if name == "passive":
         return Passive()
@@ -877,6 +882,7 @@ class CrashJob:
         tau_ms: lag on the desired force [ms].
         stroke_m: available stroke [m].
         cla_z: CLA gain Z [1/m]; None: tuned so the severe pulse uses 95 % of the stroke.
+        control_params: a user's law's ``(name, value)`` parameters, in order.
         faults: :class:`seatmj.faults.Fault` s of the drop.
         sensors: ``ideal`` or ``realistic`` (seatmj.sensors).
         sensor_seed: noise seed of the realistic sensors.
@@ -903,6 +909,7 @@ class CrashJob:
     tau_ms: float = 0.0
     stroke_m: float = AVAILABLE_STROKE_M
     cla_z: float | None = None
+    control_params: tuple = ()
     faults: tuple = ()
     sensors: str = "ideal"
     sensor_seed: int = 0
@@ -967,7 +974,14 @@ class CrashJob:
             raise ParameterError(f"available stroke must be positive, got {self.stroke_m} m")
         from .controllers import VIBRATION_CONTROLLERS
 
-        if self.seat == "mrea" and self.control not in (None, *CRASH_CONTROLLERS):
+        if laws.is_custom_spec(self.control) and self.seat != "unmodified":
+            family = laws.CRASH if self.seat == "mrea" else laws.VIBRATION
+            laws.custom(self.control, family=family, params=self.control_params)
+        elif self.control_params:
+            raise ParameterError(
+                "--control-param applies only to a user's law (--control path/to/file.py:function)"
+            )
+        elif self.seat == "mrea" and self.control not in (None, *CRASH_CONTROLLERS):
             raise ParameterError(
                 f"unknown crash control {self.control!r}; choose one of {', '.join(CRASH_CONTROLLERS)}"
             )
@@ -1069,7 +1083,7 @@ def run_crash_job(job: CrashJob, plants: dict | None = None) -> CrashResult:
         z = job.cla_z
         if job.control_name == "cla" and z is None:
             z = tune_cla_gain(seat, damper)
-        controller = build_crash_controller(job.control_name, seat, z)
+        controller = build_crash_controller(job.control_name, seat, z, job.control_params)
         config = crash_config(seat, controller, damper, desc)
         config["body_mass_kg"] = seat.body.body_mass_kg
         config["cushion"] = {"k2c_n_per_m": seat.body.k2c, "c2c_n_s_per_m": seat.body.c2c}
@@ -1083,7 +1097,9 @@ def run_crash_job(job: CrashJob, plants: dict | None = None) -> CrashResult:
         damper = MRDamper(tau_s=tau)
         pulse, desc = make_pulse(job, plant.model.opt.timestep)
         controller = (
-            FieldOff() if job.seat == "unmodified" else build_controller(job.control_name, plant)
+            FieldOff()
+            if job.seat == "unmodified"
+            else build_controller(job.control_name, plant, params=job.control_params)
         )
         config = {
             "seat": job.seat,
@@ -1097,6 +1113,9 @@ def run_crash_job(job: CrashJob, plants: dict | None = None) -> CrashResult:
                 plant.model.dof_frictionloss[plant.model.joint("flea_stroke").dofadr[0]]
             ),
         }
+    if job.control_params:
+        config["controller_params"] = [v for _, v in job.control_params]
+        config["controller_param_names"] = [n for n, _ in job.control_params]
     config["tau_ms"] = job.tau_ms
     from .sensors import sensor_model
 

@@ -112,7 +112,12 @@ def encode(
     check_layout(layout(), model, data)
     ud[:] = 0.0
     ud[Slot.MAGIC] = MAGIC_VALUE
-    ud[Slot.NQ], ud[Slot.NV], ud[Slot.NU], ud[Slot.NBODY] = model.nq, model.nv, model.nu, model.nbody
+    ud[Slot.NQ], ud[Slot.NV], ud[Slot.NU], ud[Slot.NBODY] = (
+        model.nq,
+        model.nv,
+        model.nu,
+        model.nbody,
+    )
     ud[Slot.DT] = model.opt.timestep
     ud[Slot.EXC_KIND] = excitation.kind
     p = excitation.params()

@@ -190,7 +190,9 @@ def control_step(t, qpos, qvel, ctrl, qfrc_applied, xfrc_applied, ud, qfrc_const
         if n >= int(ud[Slot.LOG_CAP]):
             ud[Slot.ERR] = ERR_LOG_FULL
         else:
-            log = carray(as_f64_ptr(np.int64(ud[Slot.LOG_PTR])), (int(ud[Slot.LOG_CAP]) * LOG_WIDTH,))
+            log = carray(
+                as_f64_ptr(np.int64(ud[Slot.LOG_PTR])), (int(ud[Slot.LOG_CAP]) * LOG_WIDTH,)
+            )
             row = n * LOG_WIDTH
             log[row] = t
             log[row + 1] = a0

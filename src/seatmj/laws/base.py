@@ -223,4 +223,6 @@ def get(name: str, family: str | None = None) -> type[Law]:
 
 def help_text(family: str) -> str:
     """``name: summary`` of each law of a family, for the CLI's help."""
-    return "; ".join(f"{n}: {REGISTRY[n].summary}" if REGISTRY[n].summary else n for n in names(family))
+    return "; ".join(
+        f"{n}: {REGISTRY[n].summary}" if REGISTRY[n].summary else n for n in names(family)
+    )

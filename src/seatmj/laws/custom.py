@@ -37,6 +37,7 @@ from numba import carray, cfunc, njit
 from numba.core.dispatcher import Dispatcher
 
 from ..errors import ParameterError
+from ..kernel.userdata import LAW_MAX_PARAMS
 from .base import CRASH, FAMILIES, LAW_SIGNATURE, VIBRATION, ControlInputs, Law
 
 ARGUMENTS = {
@@ -156,7 +157,13 @@ class CustomLaw(Law):
         if self.family not in FAMILIES:
             raise ParameterError(f"{where}: family must be one of {', '.join(FAMILIES)}")
         if len(self.param_names) != len(self.param_values):
-            raise ParameterError(f"{where}: {len(self.param_names)} names for {len(self.param_values)} values")
+            raise ParameterError(
+                f"{where}: {len(self.param_names)} names for {len(self.param_values)} values"
+            )
+        if len(self.param_values) > LAW_MAX_PARAMS:
+            raise ParameterError(
+                f"{where}: {len(self.param_values)} parameters; the kernel holds {LAW_MAX_PARAMS}"
+            )
         for name in self.param_names:
             if not str(name).isidentifier():
                 raise ParameterError(f"{where}: parameter name {name!r} is not an identifier")
@@ -164,7 +171,9 @@ class CustomLaw(Law):
             raise ParameterError(f"{where}: parameter names repeat: {', '.join(self.param_names)}")
         for name, value in zip(self.param_names, self.param_values, strict=True):
             if not isinstance(value, (int, float)) or not math.isfinite(value):
-                raise ParameterError(f"{where}: parameter {name} must be a finite number, got {value!r}")
+                raise ParameterError(
+                    f"{where}: parameter {name} must be a finite number, got {value!r}"
+                )
         object.__setattr__(self, "param_values", tuple(float(v) for v in self.param_values))
         self._compiled()  # every error now, before any run
 
@@ -189,7 +198,13 @@ class CustomLaw(Law):
 
     def _compiled(self):
         path = Path(self.path)
-        key = (str(path.resolve()), _mtime(path), self.function, self.family, len(self.param_values))
+        key = (
+            str(path.resolve()),
+            _mtime(path),
+            self.function,
+            self.family,
+            len(self.param_values),
+        )
         with _LOCK:
             if key not in _COMPILED:
                 where = f"control law {self.name}"

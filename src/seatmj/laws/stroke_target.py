@@ -187,8 +187,6 @@ def stroke_target_load(
     return hi
 
 
-
-
 @compiled_law
 def stroke_target(t, stroke, rate, rel_vel, abs_vel, floor_vel, floor_accel, p):
     """The stroke-target law as a sampled controller: a new load every period ``p[3]``.

@@ -1,0 +1,218 @@
+"""A user's own control law (issue 14): from a Python file, compiled, through the same
+damper, lag and limits as a built-in law; clear errors for bad files, functions and
+parameters."""
+
+from __future__ import annotations
+
+import json
+import os
+import textwrap
+
+import numpy as np
+import pytest
+
+from seatmj import cli, laws
+from seatmj.crash import MreaSeat, crash_pulse, run_crash
+from seatmj.damper import MREA, MRDamper
+from seatmj.errors import ParameterError
+from seatmj.excitation import LogSweep, Sine
+from seatmj.laws import ConstantYield, Skyhook
+from seatmj.simulation import Simulation
+
+from .conftest import A_02G, assert_dissipative
+
+SKYHOOK = """
+def force(t, rel_vel, abs_vel, stroke, p):
+    # Eq. 4.4 as a user writes it: F = C v_s when v_s v >= 0, else 0
+    c_sky = p[0]
+    if abs_vel * rel_vel >= 0.0:
+        return c_sky * abs_vel
+    return 0.0
+"""
+
+CONSTANT_YIELD = """
+import math
+
+def load(t, stroke, rate, floor_accel, floor_vel, p):
+    # the force a constant-yield MREA delivers: Cp |u| + Fy |tanh(u / v_eps)|
+    yield_n, cp, v_eps = p[0], p[1], p[2]
+    return cp * abs(rate) + yield_n * abs(math.tanh(rate / v_eps))
+"""
+
+
+def _law_file(tmp_path, text, name="law.py"):
+    path = tmp_path / name
+    path.write_text(textwrap.dedent(text))
+    return path
+
+
+@pytest.mark.parametrize(
+    "excitation, tau_s",
+    [(Sine(A_02G, 4.3), 0.0), (LogSweep(A_02G, 2.0, 20.0, 0.5), 0.01)],
+    ids=["sine", "sweep_lag10ms"],
+)
+def test_user_skyhook_reproduces_the_built_in_skyhook(tmp_path, sdof_50m, excitation, tau_s):
+    """Same trajectories and step log as the built-in law (the issue's 1e-9 relative; the
+    same arithmetic in the same order gives them bit for bit)."""
+    built_in = Skyhook.for_seat(sdof_50m.supported_mass_kg, sdof_50m.stiffness_n_per_m)
+    user = laws.custom(f"{_law_file(tmp_path, SKYHOOK)}:force", params={"c_sky": built_in.c_sky})
+    runs = [
+        Simulation(sdof_50m, excitation, law, MRDamper(tau_s=tau_s)).step(5000)
+        for law in (built_in, user)
+    ]
+    np.testing.assert_allclose(runs[1].qpos, runs[0].qpos, rtol=1e-9, atol=1e-15)
+    np.testing.assert_allclose(runs[1].log, runs[0].log, rtol=1e-9, atol=1e-12)
+    assert np.max(np.abs(runs[0].column("desired_force"))) > 10.0  # the law acted
+    assert_dissipative(runs[1], sdof_50m)
+
+
+@pytest.mark.parametrize("occupant_model", ["lumped", "biodynamic"])
+def test_user_load_law_reproduces_the_built_in_constant_yield(tmp_path, occupant_model):
+    """A crash law returns a load, which the kernel inverts through the MREA model; the
+    load that reproduces a constant yield Fy is the force that MREA delivers,
+    ``Cp |u| + Fy |tanh(u / v_eps)|``: inverted, it gives back Fy (to rounding), so
+    the stroke and forces equal the built-in constant-yield law's within 1e-9."""
+    seat = MreaSeat("50m", occupant_model)
+    plant = seat.build()
+    mrea = MREA()
+    built_in = ConstantYield(5900.0)
+    user = laws.custom(
+        f"{_law_file(tmp_path, CONSTANT_YIELD)}:load",
+        family="crash",
+        params=(("yield_n", 5900.0), ("cp", mrea.cp), ("v_eps", mrea.v_eps)),
+    )
+    a, b = (run_crash(plant, crash_pulse("minor"), law, mrea) for law in (built_in, user))
+    for name in ("stroke_m", "damper_force_n", "lumbar_load_n"):
+        if name in a.series:
+            scale = np.max(np.abs(a.series[name]))
+            np.testing.assert_allclose(b.series[name], a.series[name], rtol=1e-9, atol=1e-9 * scale)
+    assert a.summary["stroke_used_m"] > 0.01  # the seat stroked
+    assert b.summary["stroke_used_m"] == pytest.approx(a.summary["stroke_used_m"], rel=1e-9)
+
+
+def test_compiled_user_law_equals_its_python_function(tmp_path):
+    """The kernel's callback and the plain function give the same value (through the
+    law's ``evaluate``, the reference callback's path)."""
+    law = laws.custom(f"{_law_file(tmp_path, SKYHOOK)}:force", params={"c": 900.0})
+    inputs = laws.ControlInputs(0.1, 0.01, 0.3, 0.3, 0.2, -0.1, 1.0)
+    assert law.evaluate(inputs) == pytest.approx(900.0 * 0.2, rel=1e-15)
+    assert law.command(inputs) == (pytest.approx(180.0), pytest.approx(float("nan"), nan_ok=True))
+
+
+def test_sweep_cli_runs_a_user_law_and_records_its_parameters(tmp_path):
+    path = _law_file(tmp_path, SKYHOOK)
+    outs = {}
+    for name, control in (("built_in", ["skyhook"]), ("user", [f"{path}:force"])):
+        out = tmp_path / name
+        argv = ["sweep", "--seat", "sdof", "--frequencies", "4.3", "--out", str(out), "--quiet"]
+        extra = [] if name == "built_in" else ["--control-param", "c_sky=PLACEHOLDER"]
+        outs[name] = (out, [*argv, "--control", *control, *extra])
+    assert cli.main(outs["built_in"][1]) == 0
+    built_in = json.loads((outs["built_in"][0] / "sweep.json").read_text())
+    c_sky = built_in["controller"]["params"][0]
+    argv = [a.replace("PLACEHOLDER", repr(c_sky)) for a in outs["user"][1]]
+    assert cli.main(argv) == 0
+    user = json.loads((outs["user"][0] / "sweep.json").read_text())
+    assert user["controller"]["param_names"] == ["c_sky"]
+    assert user["controller"]["params"] == [c_sky]
+    assert user["control"] == f"{path}:force"
+    assert user["control_params"] == [["c_sky", c_sky]]
+    for ch, values in built_in["transmissibility"].items():
+        np.testing.assert_allclose(user["transmissibility"][ch], values, rtol=1e-9)
+
+
+def test_crash_cli_runs_a_user_load_law(tmp_path):
+    path = _law_file(
+        tmp_path, "def load(t, stroke, rate, floor_accel, floor_vel, p):\n    return p[0]\n"
+    )
+    out = tmp_path / "run"
+    argv = ["crash", "--seat", "mrea", "--occupant-model", "lumped", "--pulse", "minor"]
+    argv += ["--control", f"{path}:load", "--control-param", "load_n=9000", "--out", str(out)]
+    assert cli.main([*argv, "--quiet"]) == 0
+    payload = json.loads((out / "crash.json").read_text())
+    assert payload["config"]["controller_param_names"] == ["load_n"]
+    assert payload["config"]["controller_params"] == [9000.0]
+
+
+BAD_LAWS = [
+    ("missing.py:force", None, "does not exist"),
+    ("{law}:nothing", SKYHOOK, "has no function 'nothing'"),
+    ("{law}:force", "def force(t, p):\n    return 0.0\n", "takes 5 arguments"),
+    ("{law}:force", "def force(t, rel_vel, abs_vel, stroke, p:\n", "failed to load: SyntaxError"),
+    ("{law}:force", "raise RuntimeError('boom')\n", "failed to load: RuntimeError: boom"),
+    ("{law}:NOT_A_FUNCTION", "NOT_A_FUNCTION = 3\n", "is not a function"),
+    (
+        "{law}:force",
+        "def force(t, rel_vel, abs_vel, stroke, p):\n    return {'a': p}\n",
+        "numba cannot compile it",
+    ),
+    (
+        "{law}:force",
+        "def force(t, rel_vel, abs_vel, stroke, p):\n    return undefined_name * t\n",
+        "numba cannot compile it",
+    ),
+]
+
+
+@pytest.mark.parametrize("spec, text, message", BAD_LAWS)
+def test_bad_user_laws_give_one_clear_error(tmp_path, spec, text, message):
+    if text is not None:
+        _law_file(tmp_path, text)
+    spec = spec.format(law=tmp_path / "law.py").replace("missing.py", str(tmp_path / "missing.py"))
+    with pytest.raises(ParameterError, match=message):
+        laws.custom(spec)
+    # the CLI: exit 2 and one line naming the problem, nothing written
+    out = tmp_path / "run"
+    argv = ["sweep", "--frequencies", "4.3", "--control", spec, "--out", str(out), "--quiet"]
+    code = cli.main(argv)
+    assert code == 2
+    assert not (out / "sweep.json").exists()
+
+
+def test_bad_cli_error_is_one_line(tmp_path, capsys):
+    _law_file(tmp_path, "def force(t, rel_vel, abs_vel, stroke, p):\n    return {'a': p}\n")
+    argv = ["sweep", "--frequencies", "4.3", "--control", f"{tmp_path / 'law.py'}:force"]
+    assert cli.main([*argv, "--out", str(tmp_path / "run"), "--quiet"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "numba cannot compile it" in err
+
+
+@pytest.mark.parametrize(
+    "params, message",
+    [
+        (["c"], "must be NAME=VALUE"),
+        (["=3"], "must be NAME=VALUE"),
+        (["c=abc"], "is not a number"),
+        (["c=nan"], "must be a finite number"),
+        (["c=1", "c=2"], "parameter names repeat"),
+        (["1c=2"], "is not an identifier"),
+        ([f"p{i}=1" for i in range(33)], "the kernel holds 32"),
+    ],
+)
+def test_bad_control_params_give_one_clear_error(tmp_path, params, message, sdof_50m):
+    spec = f"{_law_file(tmp_path, SKYHOOK)}:force"
+    with pytest.raises(ParameterError, match=message):
+        law = laws.custom(spec, params=laws.parse_control_params(params))
+        Simulation(sdof_50m, Sine(A_02G, 4.3), law).step(10)
+    argv = ["sweep", "--frequencies", "4.3", "--control", spec, "--out", str(tmp_path / "o")]
+    for p in params:
+        argv += ["--control-param", p]
+    assert cli.main([*argv, "--quiet"]) == 2
+
+
+def test_control_param_needs_a_user_law(tmp_path):
+    argv = ["sweep", "--frequencies", "4.3", "--control", "skyhook", "--control-param", "c=1"]
+    assert cli.main([*argv, "--out", str(tmp_path / "o"), "--quiet"]) == 2
+    argv = ["crash", "--pulse", "minor", "--control", "vlea", "--control-param", "c=1"]
+    assert cli.main([*argv, "--out", str(tmp_path / "c"), "--quiet"]) == 2
+
+
+def test_a_changed_user_file_is_compiled_again(tmp_path, sdof_50m):
+    path = _law_file(tmp_path, SKYHOOK)
+    first = laws.custom(f"{path}:force", params={"c": 1.0})
+    inputs = laws.ControlInputs(0.0, 0.0, 1.0, 1.0, 2.0, 0.0, 0.0)
+    assert first.evaluate(inputs) == 2.0
+    path.write_text("def force(t, rel_vel, abs_vel, stroke, p):\n    return -p[0]\n")
+    os.utime(path, ns=(0, path.stat().st_mtime_ns + 10**9))
+    second = laws.custom(f"{path}:force", params={"c": 1.0})
+    assert second.evaluate(inputs) == -1.0
