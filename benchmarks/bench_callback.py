@@ -3,8 +3,10 @@
 Prints, measured in one run with interleaved repeats (medians), the cost per
 step of a bare ``mj_step`` and of a step with each controller's compiled
 callback installed (floor frame, law, damper inverse and step log included),
-the plain-Python reference, and the ratios.  Target: skyhook <= 1.10x bare,
-judged on the median of the per-repeat (back-to-back) ratios.
+a user's own skyhook law (``seatmj.laws.custom``, from a Python file), the
+plain-Python reference, and the ratios.  Targets: skyhook <= 1.10x bare, and
+the user's skyhook <= 1.10x the built-in skyhook's step, each judged on the
+median of the per-repeat (back-to-back) ratios.
 
     python benchmarks/bench_callback.py [--steps 200000] [--repeats 21]
 """
@@ -13,18 +15,27 @@ from __future__ import annotations
 
 import argparse
 import statistics
+import tempfile
 import time
+from pathlib import Path
 
 import mujoco
 import numpy as np
 
-from seatmj import kernel
+from seatmj import kernel, laws
 from seatmj.callback import installed
-from seatmj.controllers import ConstantCurrent, FieldOff, Groundhook, Skyhook
 from seatmj.damper import MRDamper
 from seatmj.excitation import Sine
+from seatmj.laws import ConstantCurrent, FieldOff, Groundhook, Skyhook
 from seatmj.models import SdofSeat
 from seatmj.simulation import FRICTION_WIDTH_M_PER_S
+
+USER_SKYHOOK = """
+def force(t, rel_vel, abs_vel, stroke, p):
+    if abs_vel * rel_vel >= 0.0:
+        return p[0] * abs_vel
+    return 0.0
+"""
 
 
 def main() -> None:
@@ -36,12 +47,16 @@ def main() -> None:
     plant = SdofSeat.for_occupant("50m").build()
     m = plant.model
     mass, k = plant.supported_mass_kg, plant.stiffness_n_per_m
-    laws = {
+    controllers = {
         "off": FieldOff(),
         "constant": ConstantCurrent(0.5),
         "skyhook": Skyhook.for_seat(mass, k),
         "groundhook": Groundhook.for_seat(mass, k),
     }
+    scratch = tempfile.TemporaryDirectory()
+    user_file = Path(scratch.name) / "user_skyhook.py"
+    user_file.write_text(USER_SKYHOOK)
+    laws_user = laws.custom(f"{user_file}:force", params={"c_sky": Skyhook.for_seat(mass, k).c_sky})
     exc = Sine(0.2 * 9.81, 17.2)
     damper = MRDamper()
     fast_cb = kernel.compiled_callback()
@@ -78,9 +93,9 @@ def main() -> None:
         return elapsed
 
     def reference() -> float:
-        d = make(laws["skyhook"])
+        d = make(controllers["skyhook"])
         ref = kernel.ReferenceCallback(
-            d, plant.ports, exc, laws["skyhook"], damper, 0.0, FRICTION_WIDTH_M_PER_S
+            d, plant.ports, exc, controllers["skyhook"], damper, 0.0, FRICTION_WIDTH_M_PER_S
         )
         n = args.steps // 20  # it is slow: time a twentieth and scale
         ref.log = np.zeros((n, kernel.LOG_WIDTH))
@@ -91,7 +106,8 @@ def main() -> None:
             return (time.perf_counter() - t) * 20
 
     cases = {"bare mj_step": bare, "forces applied, no callback": forces_only}
-    cases.update({f"compiled {name}": (lambda c=c: compiled(c)) for name, c in laws.items()})
+    cases.update({f"compiled {name}": (lambda c=c: compiled(c)) for name, c in controllers.items()})
+    cases["compiled user skyhook"] = lambda: compiled(laws_user)
     cases["python reference skyhook"] = reference
     times = {name: [] for name in cases}
     for fn in cases.values():  # warm-up
@@ -120,6 +136,28 @@ def main() -> None:
         f"(spread {min(paired):.3f}-{max(paired):.3f}; target <= 1.10): "
         f"{'PASS' if sky <= 1.10 else 'FAIL'}"
     )
+    # a user's law against the built-in one, each net of the bare step
+    net = [
+        (u - b) / (s - b)
+        for u, s, b in zip(
+            times["compiled user skyhook"],
+            times["compiled skyhook"],
+            times["bare mj_step"],
+            strict=True,
+        )
+    ]
+    step = [
+        u / s
+        for u, s in zip(times["compiled user skyhook"], times["compiled skyhook"], strict=True)
+    ]
+    user = statistics.median(step)
+    print(
+        f"user skyhook / built-in skyhook (whole step), median of paired repeats = {user:.3f} "
+        f"(spread {min(step):.3f}-{max(step):.3f}; target <= 1.10): "
+        f"{'PASS' if user <= 1.10 else 'FAIL'}; callback cost alone (net of the bare step) "
+        f"{statistics.median(net):.2f}x"
+    )
+    scratch.cleanup()
 
 
 if __name__ == "__main__":

@@ -6,7 +6,9 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import textwrap
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -216,3 +218,15 @@ def test_a_changed_user_file_is_compiled_again(tmp_path, sdof_50m):
     os.utime(path, ns=(0, path.stat().st_mtime_ns + 10**9))
     second = laws.custom(f"{path}:force", params={"c": 1.0})
     assert second.evaluate(inputs) == -1.0
+
+
+def test_the_documented_example_runs(tmp_path, sdof_50m):
+    """docs/custom_law.md's example file, as printed, runs and dissipates."""
+    doc = (Path(__file__).parents[1] / "docs" / "custom_law.md").read_text()
+    (code,) = [b for b in re.findall(r"```python\n(.*?)```", doc, re.S) if "soft_skyhook.py" in b]
+    path = tmp_path / "soft_skyhook.py"
+    path.write_text(code)
+    law = laws.custom(f"{path}:force", params={"c_sky": 4700.0, "c_min": 300.0, "v_fade": 0.01})
+    trace = Simulation(sdof_50m, Sine(A_02G, 4.3), law).step(3000)
+    assert np.max(np.abs(trace.column("desired_force"))) > 10.0
+    assert_dissipative(trace, sdof_50m)

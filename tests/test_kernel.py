@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib
 import threading
 from dataclasses import dataclass
 from typing import ClassVar
@@ -11,9 +12,10 @@ import numpy as np
 import pytest
 
 from seatmj import callback, kernel
+from seatmj.kernel import userdata
 from seatmj.damper import MRDamper
 from seatmj.errors import CallbackError, SimulationError
-from seatmj.excitation import LogSweep, Sine
+from seatmj.excitation import LogSweep, Sine, TabulatedPulse, TriangularPulse
 from seatmj.laws import FieldOff, VibrationLaw
 from seatmj.laws.vibration import skyhook
 from seatmj.models import SdofSeat
@@ -215,3 +217,68 @@ def test_layout_discovery_reads_only_inside_mjdata(monkeypatch):
     base = min(a for a, _ in reads)  # the first chunk starts at the struct's address
     furthest = max(a + 8 * n for a, n in reads) - base
     assert furthest <= layout.time + 8 * 128
+
+
+@pytest.mark.parametrize(
+    "module", ["kernel.step", "damper", "excitation", "biodynamic", "faults", "sensors"]
+)
+def test_compiled_slot_readers_carry_the_layout_key(module):
+    """Each module whose compiled code reads userdata slots carries the layout's key in
+    its numba cache (numba does not invalidate a cache when an imported constant
+    changes): the key its compiled code returns is today's."""
+    mod = importlib.import_module(f"seatmj.{module}")
+    assert mod._layout_key() == userdata.LAYOUT_KEY
+
+
+def test_a_cache_built_for_another_layout_is_flushed():
+    calls = []
+
+    class _Cache:
+        def flush(self):
+            calls.append("flush")
+
+    class _Compiled:
+        _cache = _Cache()
+
+        def __init__(self, key):
+            self.key = key
+
+        def __call__(self):
+            return self.key
+
+        def recompile(self):
+            calls.append("recompile")
+
+    userdata.refresh_stale_cache({"f": _Compiled(0)}, _Compiled(userdata.LAYOUT_KEY))
+    assert calls == []  # current: nothing to do
+    stale = _Compiled(userdata.LAYOUT_KEY + 1)
+    userdata.refresh_stale_cache({"f": _Compiled(0), "key": stale, "n": 3}, stale)
+    assert calls == ["flush", "flush", "recompile"]
+
+
+def test_userdata_layout_is_generated_from_one_field_list():
+    """Slots follow the field list: contiguous, in order, none shared; the fault block
+    starts right after the floor coefficients."""
+    at = 0
+    for name, width in userdata.FIELDS:
+        assert userdata.Slot[name] == at
+        at += width
+    assert userdata.HEADER_SIZE == userdata.Slot.FLOOR_COEF == at
+    assert userdata.fault_base(3, 5) == at + 5
+    assert userdata.userdata_size(3, 5) == at + 5 + userdata.FAULT_BLOCK_SIZE
+
+
+@pytest.mark.parametrize("pulse", ["table", "triangle"])
+def test_reference_floor_velocity_of_a_pulse_is_the_pulse_velocity(pulse, sdof_50m):
+    """The reference callback logs the pulse's own floor velocity (it logged 0 for the
+    table and triangle pulses before issue 14), as the compiled kernel does."""
+    dt = sdof_50m.model.opt.timestep
+    if pulse == "table":
+        t = np.linspace(0.0, 0.05, 11)
+        exc = TabulatedPulse(t, 100.0 * np.sin(np.pi * t / 0.05), dt)
+    else:
+        exc = TriangularPulse(2.0, 150.0)
+    logs = [Simulation(sdof_50m, exc, FieldOff(), fast=fast).step(800).log for fast in (True, False)]
+    col = kernel.LOG_COLUMNS.index("floor_vel")
+    assert np.min(logs[1][:, col]) < -0.5  # the floor falls: not the old 0
+    np.testing.assert_allclose(logs[1][:, col], logs[0][:, col], rtol=1e-12, atol=1e-12)

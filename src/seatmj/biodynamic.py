@@ -12,7 +12,7 @@ import math
 
 from numba import njit
 
-from .kernel.userdata import BIO_CHAIN, Slot
+from .kernel.userdata import BIO_CHAIN, LAYOUT_KEY, Slot, refresh_stale_cache
 
 
 @njit(cache=True, error_model="numpy")
@@ -83,3 +83,11 @@ def biodynamic_forces(ud, qvel, qpos, qfrc_applied):
         qfrc_applied[i4] += f34
         qfrc_applied[i5] += -f35
     return -f23
+
+
+@njit(cache=True)
+def _layout_key():
+    return LAYOUT_KEY
+
+
+refresh_stale_cache(globals(), _layout_key)

@@ -34,7 +34,7 @@ from numba import njit
 from scipy.optimize import brentq
 
 from .errors import ParameterError
-from .kernel.userdata import Slot
+from .kernel.userdata import LAYOUT_KEY, Slot, refresh_stale_cache
 from .units import N_S_PER_MM
 
 V_EPS_M_PER_S = 0.1
@@ -282,3 +282,11 @@ def mrea_yield_for_force(ud, force, v, th):
         return 0.0
     fy = (abs(force) - ud[Slot.MREA_CP] * abs(v)) / abs(th)
     return min(max(fy, 0.0), ud[Slot.I_MAX])
+
+
+@njit(cache=True)
+def _layout_key():
+    return LAYOUT_KEY
+
+
+refresh_stale_cache(globals(), _layout_key)

@@ -9,13 +9,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 from numba import carray, njit
 
 from .errors import ParameterError
 from .kernel.intrinsics import as_f64_ptr
-from .kernel.userdata import Slot
+from .kernel.userdata import LAYOUT_KEY, Slot, refresh_stale_cache
+from .units import G
 
 
 def sine_acceleration(t, amplitude: float, frequency: float):
@@ -367,8 +369,6 @@ def read_psd_csv(path) -> tuple[np.ndarray, np.ndarray]:
     Returns (frequency [Hz], PSD [g^2/Hz]) as given; clear errors for a file
     that is missing, malformed, non-finite, negative or not strictly sorted.
     """
-    from pathlib import Path
-
     path = Path(path)
     if not path.is_file():
         raise ParameterError(f"PSD file not found: {path}")
@@ -589,8 +589,6 @@ all in phase at t = 0, plus flat band-limited random vibration of
 
 def cockpit_preset(name: str, seed: int = 0) -> CockpitSpectrum:
     """A named cockpit vibration (see :data:`COCKPIT_PRESETS_DOC` for every number)."""
-    from .units import G
-
     if name != "sh60-illustrative":
         raise ParameterError(f"unknown cockpit preset {name!r}; choose sh60-illustrative")
     # rotor harmonics (docs/physics.md 4: 1P 4.3 Hz, 4 blades): ILLUSTRATIVE amplitudes
@@ -737,3 +735,11 @@ def advance_floor_velocity(ud, t, a0, v0):
     if int(ud[Slot.EXC_KIND]) == EXC_LOG_SWEEP:
         dt = ud[Slot.DT]
         ud[Slot.S_VFLOOR] = v0 + 0.5 * dt * (a0 + log_sweep_accel(ud, t + dt))
+
+
+@njit(cache=True)
+def _layout_key():
+    return LAYOUT_KEY
+
+
+refresh_stale_cache(globals(), _layout_key)

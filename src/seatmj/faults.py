@@ -53,6 +53,7 @@ from .kernel.userdata import (
     FK_NAN,
     FK_POWER_LOSS,
     FK_STUCK,
+    LAYOUT_KEY,
     MAX_EVENTS,
     N_SENSORS,
     RSN_NONFINITE,
@@ -61,6 +62,7 @@ from .kernel.userdata import (
     SENSORS_REALISTIC,
     FaultSlot,
     Slot,
+    refresh_stale_cache,
 )
 from .laws import REGISTRY, Cla, CrashLaw, Law, StrokeTarget, Vlea, Vpea
 from .sensors import IDEAL, SensorModel, estimate
@@ -441,3 +443,11 @@ def fallback_event(ud, fb, t, reason, which):
     elif ud[fb + FaultSlot.FS_FALLBACK] != 0.0:
         ud[fb + FaultSlot.FS_FALLBACK] = 0.0
         _event(ud, fb, t, EV_RESUME, 0, -1)
+
+
+@njit(cache=True)
+def _layout_key():
+    return LAYOUT_KEY
+
+
+refresh_stale_cache(globals(), _layout_key)

@@ -16,6 +16,7 @@ from .errors import ParameterError
 from .faults import Fault, check_faults
 from .laws import VIBRATION, Law
 from .models import Plant, SdofSeat
+from .modes import modal_analysis
 from .occupants import get_occupant
 from .progress import Progress
 from .sensors import sensor_model
@@ -203,8 +204,6 @@ def run_sweep_job(
 def run_modes(job: SweepJob, fmax_hz: float = 60.0, damper_n_s_per_m: float = 0.0):
     """Modes of the job's seat about its static equilibrium, lowest first
     (``damper_n_s_per_m``: a linear damping on the damper's dof, see ``modes``)."""
-    from .modes import modal_analysis
-
     return modal_analysis(build_plant(job), fmax_hz=fmax_hz, damper_n_s_per_m=damper_n_s_per_m)
 
 

@@ -41,8 +41,8 @@ import numpy as np
 from numba import njit
 
 from .errors import ParameterError
+from .kernel.userdata import LAYOUT_KEY, FaultSlot, refresh_stale_cache
 from .kernel.userdata import SENSOR_NAMES as SENSOR_NAMES  # the law inputs, in kernel order
-from .kernel.userdata import FaultSlot
 from .units import G
 
 SENSOR_MODELS = ("ideal", "realistic")
@@ -227,3 +227,11 @@ def estimate(ud, fb, t, stroke, rate, v_seat, v0, a0):
     ud[e + 4], ud[e + 5], ud[e + 6], ud[e + 7] = hp_s, hp_f, vs, vf
     ud[e + 8], ud[e + 9] = x, vr
     return x, vr, vs, vf, a0 + b_f + sig * n4
+
+
+@njit(cache=True)
+def _layout_key():
+    return LAYOUT_KEY
+
+
+refresh_stale_cache(globals(), _layout_key)

@@ -47,6 +47,7 @@ from .userdata import (
     ERR_NONFINITE,
     FLOOR_DOF,
     HEADER_SIZE,
+    LAYOUT_KEY,
     LOG_WIDTH,
     SEN_ABS_VEL,
     SEN_FLOOR_ACCEL,
@@ -55,6 +56,7 @@ from .userdata import (
     SEN_STROKE,
     FaultSlot,
     Slot,
+    refresh_stale_cache,
 )
 
 
@@ -204,3 +206,11 @@ def control_step(t, qpos, qvel, ctrl, qfrc_applied, xfrc_applied, ud, qfrc_const
             log[row + 7] = stop
             log[row + 8] = qfrc_constraint[int(ud[Slot.LOGGED_DOF])]
             ud[Slot.LOG_N] = n + 1
+
+
+@njit(cache=True)
+def _layout_key():
+    return LAYOUT_KEY
+
+
+refresh_stale_cache(globals(), _layout_key)

@@ -14,6 +14,7 @@ sensor block at :func:`fault_base` (its offsets relative to that base).
 
 from __future__ import annotations
 
+import zlib
 from enum import IntEnum
 
 LAW_MAX_PARAMS = 32
@@ -209,6 +210,28 @@ def fault_base(nbody: int, nv: int) -> int:
 def userdata_size(nbody: int, nv: int) -> int:
     """``nuserdata`` a model with ``nbody`` bodies and ``nv`` dofs needs for the kernel."""
     return fault_base(nbody, nv) + FAULT_BLOCK_SIZE
+
+
+LAYOUT_KEY = zlib.crc32(repr((FIELDS, FAULT_FIELDS)).encode())
+"""A fingerprint of the layout, compiled into every module that reads the slots."""
+
+
+def refresh_stale_cache(namespace: dict, compiled_key) -> None:
+    """Drop numba's cached machine code of a module built for another layout.
+
+    numba invalidates a cached function when *its own* file changes, not when a
+    constant it imports does: a module whose compiled code reads these slots
+    defines ``compiled_key`` (an ``njit(cache=True)`` function returning
+    :data:`LAYOUT_KEY`) and calls this at import.  If the cached key differs, every
+    compiled function of the module is compiled afresh on its next call.
+    """
+    if compiled_key() == LAYOUT_KEY:
+        return
+    for value in list(namespace.values()):
+        cache = getattr(value, "_cache", None)
+        if cache is not None and hasattr(value, "recompile"):
+            cache.flush()
+    compiled_key.recompile()
 
 
 def __getattr__(name: str):
