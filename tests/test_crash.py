@@ -191,7 +191,9 @@ def test_compiled_stroke_target_law_equals_the_python_law():
         com = (x + rng.uniform(0, 0.3), u + rng.uniform(-3, 4))
         a, vf, slope = rng.uniform(0, 500), rng.uniform(0, 13), rng.uniform(-2e4, 2e4)
         tau, f_now = rng.choice([0.0, 0.01, 0.02]), rng.uniform(0, law.cap)
-        fast = stroke_target.stroke_target_load(law.params(), cp, tau, f_now, x, u, *com, a, vf, slope)
+        fast = stroke_target.stroke_target_load(
+            law.params(), cp, tau, f_now, x, u, *com, a, vf, slope
+        )
         twin = law.load(x, u, a, vf, slope, cp, com, tau, f_now)
         assert fast == pytest.approx(twin, rel=1e-9)
         loads.append(fast)

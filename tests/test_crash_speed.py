@@ -59,4 +59,6 @@ def test_early_stop_gives_the_same_answer_as_the_full_prediction():
         load = rng.uniform(0, law.cap)
         full = stroke_target._predicted_stroke(load, u, d, w, floor, model)
         limit = full * rng.uniform(0.5, 1.5)
-        assert (stroke_target._stroke_beyond(load, u, d, w, floor, model, limit) > limit) == (full > limit)
+        assert (stroke_target._stroke_beyond(load, u, d, w, floor, model, limit) > limit) == (
+            full > limit
+        )

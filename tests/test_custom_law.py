@@ -223,7 +223,11 @@ def test_a_changed_user_file_is_compiled_again(tmp_path, sdof_50m):
 def test_the_documented_example_runs(tmp_path, sdof_50m):
     """docs/custom_law.md's example file, as printed, runs and dissipates."""
     doc = (Path(__file__).parents[1] / "docs" / "custom_law.md").read_text()
-    (code,) = [b for b in re.findall(r"```python\n(.*?)```", doc, re.S) if "soft_skyhook.py" in b]
+    (code,) = [
+        b
+        for b in re.findall(r"```python\n(.*?)```", doc, re.S)
+        if b.startswith("# soft_skyhook.py")
+    ]
     path = tmp_path / "soft_skyhook.py"
     path.write_text(code)
     law = laws.custom(f"{path}:force", params={"c_sky": 4700.0, "c_min": 300.0, "v_fade": 0.01})

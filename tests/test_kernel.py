@@ -12,10 +12,10 @@ import numpy as np
 import pytest
 
 from seatmj import callback, kernel
-from seatmj.kernel import userdata
 from seatmj.damper import MRDamper
 from seatmj.errors import CallbackError, SimulationError
 from seatmj.excitation import LogSweep, Sine, TabulatedPulse, TriangularPulse
+from seatmj.kernel import userdata
 from seatmj.laws import FieldOff, VibrationLaw
 from seatmj.laws.vibration import skyhook
 from seatmj.models import SdofSeat
@@ -278,7 +278,9 @@ def test_reference_floor_velocity_of_a_pulse_is_the_pulse_velocity(pulse, sdof_5
         exc = TabulatedPulse(t, 100.0 * np.sin(np.pi * t / 0.05), dt)
     else:
         exc = TriangularPulse(2.0, 150.0)
-    logs = [Simulation(sdof_50m, exc, FieldOff(), fast=fast).step(800).log for fast in (True, False)]
+    logs = [
+        Simulation(sdof_50m, exc, FieldOff(), fast=fast).step(800).log for fast in (True, False)
+    ]
     col = kernel.LOG_COLUMNS.index("floor_vel")
     assert np.min(logs[1][:, col]) < -0.5  # the floor falls: not the old 0
     np.testing.assert_allclose(logs[1][:, col], logs[0][:, col], rtol=1e-12, atol=1e-12)

@@ -694,7 +694,12 @@ def floor_motion(ud, t):
     if kind == EXC_LOG_SWEEP:
         return log_sweep_accel(ud, t), ud[Slot.S_VFLOOR]
     if kind == EXC_TRIANGLE:
-        peak, duration, t_start, sink = ud[Slot.EXC_P], ud[Slot.EXC_P + 1], ud[Slot.EXC_P + 2], ud[Slot.EXC_P + 3]
+        peak, duration, t_start, sink = (
+            ud[Slot.EXC_P],
+            ud[Slot.EXC_P + 1],
+            ud[Slot.EXC_P + 2],
+            ud[Slot.EXC_P + 3],
+        )
         tau = (t - t_start) / duration
         if tau <= 0.0:
             return 0.0, -sink

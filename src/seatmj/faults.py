@@ -382,7 +382,9 @@ def measure(ud, fb, t, stroke, rate, v_seat, v0, a0):
                     _event(ud, fb, t, EV_FAULT_END, k, s)
         if fresh:
             m = fb + FaultSlot.FS_MEAS + s
-            ud[fb + FaultSlot.FS_SAME + s] = ud[fb + FaultSlot.FS_SAME + s] + 1.0 if x == ud[m] else 0.0
+            ud[fb + FaultSlot.FS_SAME + s] = (
+                ud[fb + FaultSlot.FS_SAME + s] + 1.0 if x == ud[m] else 0.0
+            )
             ud[m] = x
             ud[fb + FaultSlot.FS_FRESH + s] = t
     return True
@@ -412,7 +414,9 @@ def drive(ud, fb, t, current):
     """The current that reaches the coil: the amplifier's lag (realistic sensors), and
     after a power loss the coil's decay ``I(t) = I(T) exp(-(t - T) / tau_coil)``."""
     if ud[fb + FaultSlot.FS_MODE] == SENSORS_REALISTIC:
-        current = ud[fb + FaultSlot.FS_I_ACT] + ud[fb + FaultSlot.FS_AMP_A] * (current - ud[fb + FaultSlot.FS_I_ACT])
+        current = ud[fb + FaultSlot.FS_I_ACT] + ud[fb + FaultSlot.FS_AMP_A] * (
+            current - ud[fb + FaultSlot.FS_I_ACT]
+        )
         ud[fb + FaultSlot.FS_I_ACT] = current
     if ud[fb + FaultSlot.FS_PL_ON] == 0.0:
         for k in range(int(ud[fb + FaultSlot.FS_NFAULT])):
@@ -429,8 +433,6 @@ def drive(ud, fb, t, current):
         current = ud[fb + FaultSlot.FS_PL_I0] * math.exp(-elapsed / tau) if tau > 0.0 else 0.0
     ud[fb + FaultSlot.FS_I_LAST] = current
     return current
-
-
 
 
 @njit(cache=True, error_model="numpy")

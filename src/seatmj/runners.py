@@ -92,7 +92,9 @@ class SweepJob:
             if self.control is not None:
                 laws.get(self.control, VIBRATION)
             if self.control_params:
-                raise ParameterError("--control-param applies only to a user's law (file.py:function)")
+                raise ParameterError(
+                    "--control-param applies only to a user's law (file.py:function)"
+                )
         if not 0.0 <= self.current_a <= 1.5:
             raise ParameterError(f"current must be within 0-1.5 A, got {self.current_a}")
         if self.zeta is not None and not self.zeta >= 0:

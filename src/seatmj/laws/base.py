@@ -215,9 +215,10 @@ def get(name: str, family: str | None = None) -> type[Law]:
     """The law class registered as ``name`` (a clear error naming the choices)."""
     cls = REGISTRY.get(name)
     if cls is None or (family is not None and cls.family != family):
-        choices = ", ".join(names(family))
-        what = f"{family} control" if family else "control"
-        raise ParameterError(f"unknown {what} {name!r}; choose one of {choices}")
+        raise ParameterError(
+            f"unknown control {name!r}; choose one of {', '.join(names(family))} "
+            "or a user's law path/to/file.py:function"
+        )
     return cls
 
 
