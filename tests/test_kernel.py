@@ -240,8 +240,9 @@ def test_a_cache_built_for_another_layout_is_flushed():
     class _Compiled:
         _cache = _Cache()
 
-        def __init__(self, key):
+        def __init__(self, key, loaded=False):
             self.key = key
+            self.overloads = {"sig": None} if loaded else {}
 
         def __call__(self):
             return self.key
@@ -250,10 +251,10 @@ def test_a_cache_built_for_another_layout_is_flushed():
             calls.append("recompile")
 
     userdata.refresh_stale_cache({"f": _Compiled(0)}, _Compiled(userdata.LAYOUT_KEY))
-    assert calls == []  # current: nothing to do
-    stale = _Compiled(userdata.LAYOUT_KEY + 1)
+    assert calls == []  # built for today's layout: nothing to do
+    stale = _Compiled(userdata.LAYOUT_KEY + 1, loaded=True)
     userdata.refresh_stale_cache({"f": _Compiled(0), "key": stale, "n": 3}, stale)
-    assert calls == ["flush", "flush", "recompile"]
+    assert calls == ["flush", "recompile"]  # not yet loaded: flushed; loaded: recompiled
 
 
 def test_userdata_layout_is_generated_from_one_field_list():

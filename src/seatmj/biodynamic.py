@@ -12,7 +12,7 @@ import math
 
 from numba import njit
 
-from .kernel.userdata import BIO_CHAIN, LAYOUT_KEY, Slot, refresh_stale_cache
+from .kernel.userdata import BIO_CHAIN, LAYOUT_KEY, Slot, register_layout_reader
 
 
 @njit(cache=True, error_model="numpy")
@@ -90,4 +90,4 @@ def _layout_key():
     return LAYOUT_KEY
 
 
-refresh_stale_cache(globals(), _layout_key)
+register_layout_reader(globals(), _layout_key)

@@ -34,7 +34,7 @@ from numba import njit
 from scipy.optimize import brentq
 
 from .errors import ParameterError
-from .kernel.userdata import LAYOUT_KEY, Slot, refresh_stale_cache
+from .kernel.userdata import LAYOUT_KEY, Slot, register_layout_reader
 from .units import N_S_PER_MM
 
 V_EPS_M_PER_S = 0.1
@@ -289,4 +289,4 @@ def _layout_key():
     return LAYOUT_KEY
 
 
-refresh_stale_cache(globals(), _layout_key)
+register_layout_reader(globals(), _layout_key)

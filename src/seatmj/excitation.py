@@ -16,7 +16,7 @@ from numba import carray, njit
 
 from .errors import ParameterError
 from .kernel.intrinsics import as_f64_ptr
-from .kernel.userdata import LAYOUT_KEY, Slot, refresh_stale_cache
+from .kernel.userdata import LAYOUT_KEY, Slot, register_layout_reader
 from .units import G
 
 
@@ -747,4 +747,4 @@ def _layout_key():
     return LAYOUT_KEY
 
 
-refresh_stale_cache(globals(), _layout_key)
+register_layout_reader(globals(), _layout_key)

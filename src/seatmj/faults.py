@@ -62,7 +62,7 @@ from .kernel.userdata import (
     SENSORS_REALISTIC,
     FaultSlot,
     Slot,
-    refresh_stale_cache,
+    register_layout_reader,
 )
 from .laws import REGISTRY, Cla, CrashLaw, Law, StrokeTarget, Vlea, Vpea
 from .sensors import IDEAL, SensorModel, estimate
@@ -452,4 +452,4 @@ def _layout_key():
     return LAYOUT_KEY
 
 
-refresh_stale_cache(globals(), _layout_key)
+register_layout_reader(globals(), _layout_key)

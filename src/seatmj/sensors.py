@@ -4,7 +4,7 @@ controller and a current amplifier (``--sensors ideal|realistic``).
 With ``ideal`` sensors (the default, so published comparisons hold) a control law
 reads the model's true stroke and velocities at every integration step and the
 current it asks for reaches the coil at once.  With ``realistic`` sensors the
-compiled kernel (:func:`seatmj.kernel._estimate`) runs the law as a sampled
+compiled kernel (:func:`estimate`, below) runs the law as a sampled
 controller:
 
 * **sample and hold** at ``sample_rate_hz`` (1 kHz): the law and its estimators
@@ -41,7 +41,7 @@ import numpy as np
 from numba import njit
 
 from .errors import ParameterError
-from .kernel.userdata import LAYOUT_KEY, FaultSlot, refresh_stale_cache
+from .kernel.userdata import LAYOUT_KEY, FaultSlot, register_layout_reader
 from .kernel.userdata import SENSOR_NAMES as SENSOR_NAMES  # the law inputs, in kernel order
 from .units import G
 
@@ -234,4 +234,4 @@ def _layout_key():
     return LAYOUT_KEY
 
 
-refresh_stale_cache(globals(), _layout_key)
+register_layout_reader(globals(), _layout_key)

@@ -22,7 +22,7 @@ from numba import carray, cfunc, types
 from ..errors import CallbackError
 from .intrinsics import as_f64_ptr
 from .step import control_step
-from .userdata import FAULT_BLOCK_SIZE, HEADER_SIZE, MAGIC_VALUE, Slot
+from .userdata import FAULT_BLOCK_SIZE, HEADER_SIZE, MAGIC_VALUE, Slot, refresh_stale_caches
 
 # --- mjData field offsets ----------------------------------------------------
 
@@ -150,6 +150,7 @@ def compiled_callback():
     """The compiled ``mjcb_control`` (a ctypes function pointer), built once per process."""
     with _BUILD_LOCK:
         if _CFUNC is None:
+            refresh_stale_caches()
             _build_cfunc()
     return _CFUNC
 

@@ -28,6 +28,7 @@ from .userdata import (
     MAGIC_VALUE,
     SENSOR_NAMES,
     Slot,
+    refresh_stale_caches,
     userdata_size,
 )
 
@@ -110,6 +111,7 @@ def encode(
     if ud.size < need:
         raise CallbackError(f"model has nuserdata={ud.size}; the kernel needs {need}")
     check_layout(layout(), model, data)
+    refresh_stale_caches()
     ud[:] = 0.0
     ud[Slot.MAGIC] = MAGIC_VALUE
     ud[Slot.NQ], ud[Slot.NV], ud[Slot.NU], ud[Slot.NBODY] = (

@@ -56,7 +56,7 @@ from .userdata import (
     SEN_STROKE,
     FaultSlot,
     Slot,
-    refresh_stale_cache,
+    register_layout_reader,
 )
 
 
@@ -213,4 +213,4 @@ def _layout_key():
     return LAYOUT_KEY
 
 
-refresh_stale_cache(globals(), _layout_key)
+register_layout_reader(globals(), _layout_key)

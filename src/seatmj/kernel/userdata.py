@@ -14,6 +14,7 @@ sensor block at :func:`fault_base` (its offsets relative to that base).
 
 from __future__ import annotations
 
+import threading
 import zlib
 from enum import IntEnum
 
@@ -216,22 +217,44 @@ LAYOUT_KEY = zlib.crc32(repr((FIELDS, FAULT_FIELDS)).encode())
 """A fingerprint of the layout, compiled into every module that reads the slots."""
 
 
-def refresh_stale_cache(namespace: dict, compiled_key) -> None:
-    """Drop numba's cached machine code of a module built for another layout.
+_PENDING: list = []
+_PENDING_LOCK = threading.Lock()
+
+
+def register_layout_reader(namespace: dict, compiled_key) -> None:
+    """Register a module whose compiled code reads these slots (checked before use).
 
     numba invalidates a cached function when *its own* file changes, not when a
-    constant it imports does: a module whose compiled code reads these slots
-    defines ``compiled_key`` (an ``njit(cache=True)`` function returning
-    :data:`LAYOUT_KEY`) and calls this at import.  If the cached key differs, every
-    compiled function of the module is compiled afresh on its next call.
+    constant it imports does.  Such a module defines ``compiled_key`` (an
+    ``njit(cache=True)`` function returning :data:`LAYOUT_KEY`) and registers it
+    at import; :func:`refresh_stale_caches` (run when the callback is built and
+    when a run is encoded) recompiles every module cached for another layout.
     """
+    with _PENDING_LOCK:
+        _PENDING.append((namespace, compiled_key))
+
+
+def refresh_stale_caches() -> None:
+    """Check the registered modules once; drop the numba cache of a stale one."""
+    with _PENDING_LOCK:
+        pending, _PENDING[:] = list(_PENDING), []
+    for namespace, compiled_key in pending:
+        refresh_stale_cache(namespace, compiled_key)
+
+
+def refresh_stale_cache(namespace: dict, compiled_key) -> None:
+    """Drop numba's cached machine code of a module built for another layout: every
+    compiled function of ``namespace`` is compiled afresh on its next call."""
     if compiled_key() == LAYOUT_KEY:
         return
     for value in list(namespace.values()):
         cache = getattr(value, "_cache", None)
-        if cache is not None and hasattr(value, "recompile"):
+        if cache is None or not hasattr(value, "recompile"):
+            continue
+        if getattr(value, "overloads", None):
+            value.recompile()  # already loaded: compile its signatures again
+        else:
             cache.flush()
-    compiled_key.recompile()
 
 
 def __getattr__(name: str):

@@ -26,7 +26,6 @@ from typing import ClassVar
 
 from numba import njit
 
-from ..damper import MREA
 from ..errors import ParameterError
 from ..occupants import CUSHION_N_PER_M, CUSHION_N_S_PER_M
 from ..units import G
@@ -306,7 +305,8 @@ class StrokeTarget(CrashLaw):
     def block(self, damper, timestep_s: float) -> tuple[float, ...]:
         """Parameters, the MREA's viscous floor and lag (0 for another damper), the
         timestep, then the state (zero at the start)."""
-        cp, tau = (damper.cp, damper.tau_s) if isinstance(damper, MREA) else (0.0, 0.0)
+        # an MREA (seatmj.damper.MREA) has a viscous floor cp; the vibration damper none
+        cp, tau = (damper.cp, damper.tau_s) if hasattr(damper, "cp") else (0.0, 0.0)
         return (*self.params(), cp, tau, timestep_s) + (0.0,) * (BLOCK_SIZE - 10)
 
     def command(self, inputs):
