@@ -34,7 +34,7 @@ from numba import njit
 from scipy.optimize import brentq
 
 from .errors import ParameterError
-from .kernel.userdata import LAYOUT_KEY, Slot, register_layout_reader
+from .kernel.userdata import DMP_FITS, DMP_MREA, LAYOUT_KEY, Slot, register_layout_reader
 from .units import N_S_PER_MM
 
 V_EPS_M_PER_S = 0.1
@@ -89,6 +89,16 @@ class MRDamper:
                     f"damper {label} fit must be non-negative and non-decreasing "
                     f"on 0-{self.current_max} A, got coefficients {c}"
                 )
+
+    def userdata_fields(self, timestep_s: float) -> dict[int, float]:
+        """The kernel's damper fields: the seat-level cubic fits (times ``n_dampers``)."""
+        n = self.n_dampers
+        fields = {Slot.DMP_KIND: DMP_FITS, Slot.V_EPS: self.v_eps, Slot.I_MAX: self.current_max}
+        for k, (fy, cp) in enumerate(zip(self.fy_coeffs, self.cp_coeffs, strict=True)):
+            fields[Slot.FY3 + k] = n * fy
+            fields[Slot.CP3 + k] = n * cp
+        fields[Slot.LAG_A] = lag_coefficient(self.tau_s, timestep_s)
+        return fields
 
     def with_off_state(self, cp_off: float, fy_off: float) -> MRDamper:
         """Replace the off-state (0 A) terms, keeping the field-dependent parts.
@@ -199,6 +209,17 @@ class MREA:
             raise ParameterError(f"v_eps must be positive, got {self.v_eps} m/s")
         if not self.tau_s >= 0:
             raise ParameterError(f"lag tau must be >= 0 [s], got {self.tau_s}")
+
+    def userdata_fields(self, timestep_s: float) -> dict[int, float]:
+        """The kernel's damper fields: viscous floor, lag, largest yield [N]."""
+        return {
+            Slot.DMP_KIND: DMP_MREA,
+            Slot.MREA_CP: self.cp,
+            Slot.MREA_TAU: self.tau_s,
+            Slot.V_EPS: self.v_eps,
+            Slot.I_MAX: min(self.fy_max_n, 1e30),
+            Slot.LAG_A: lag_coefficient(self.tau_s, timestep_s),
+        }
 
     @property
     def current_max(self) -> float:

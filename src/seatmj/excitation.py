@@ -16,7 +16,7 @@ from numba import carray, njit
 
 from .errors import ParameterError
 from .kernel.intrinsics import as_f64_ptr
-from .kernel.userdata import LAYOUT_KEY, Slot, register_layout_reader
+from .kernel.userdata import FIELDS, LAYOUT_KEY, Slot, register_layout_reader
 from .units import G
 
 
@@ -678,7 +678,22 @@ def _check_pulse(sink_rate: float, peak: float) -> None:
         raise ParameterError(f"pulse peak must be positive, got {peak} m/s^2")
 
 
-# --- the compiled floor motion (the kernel's step calls it) -----------------------
+# --- the kernel's excitation fields and its compiled floor motion ------------------
+
+EXC_NPARAM = dict(FIELDS)["EXC_P"]
+"""Most parameters an excitation may have in the kernel."""
+
+
+def userdata_fields(excitation) -> dict[int, float]:
+    """The kernel's excitation fields: kind, parameters, initial floor velocity [m/s]."""
+    p = excitation.params()
+    if len(p) > EXC_NPARAM:
+        raise ParameterError(f"excitation has {len(p)} parameters; the kernel holds {EXC_NPARAM}")
+    fields = {Slot.EXC_KIND: excitation.kind}
+    fields.update({Slot.EXC_P + i: v for i, v in enumerate(p)})
+    v0 = excitation.initial_velocity() if excitation.kind != EXC_NONE else 0.0
+    fields[Slot.S_VFLOOR] = v0
+    return fields
 
 
 @njit(cache=True, error_model="numpy")

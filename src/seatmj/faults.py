@@ -37,7 +37,6 @@ import math
 from dataclasses import dataclass
 
 import mujoco
-import numpy as np
 from numba import njit
 
 from .damper import lag_coefficient
@@ -63,6 +62,7 @@ from .kernel.userdata import (
     FaultSlot,
     Slot,
     register_layout_reader,
+    write_fields,
 )
 from .laws import REGISTRY, Cla, CrashLaw, Law, StrokeTarget, Vlea, Vpea
 from .sensors import IDEAL, SensorModel, estimate
@@ -259,8 +259,14 @@ def encode(
         raise CallbackError(
             f"model has nuserdata={ud.size}; faults and sensors need {fb + kernel.FAULT_BLOCK_SIZE}"
         )
-    block = np.zeros(kernel.FAULT_BLOCK_SIZE)
-    dt = float(model.opt.timestep)
+    ud[fb : fb + kernel.FAULT_BLOCK_SIZE] = 0.0
+    write_fields(ud, userdata_fields(model.opt.timestep, controller, faults, sensors), fb)
+
+
+def userdata_fields(timestep_s: float, controller: Law, faults=(), sensors=IDEAL) -> dict:
+    """The kernel's fault and sensor fields (relative to ``fault_base``)."""
+    block = {}
+    dt = float(timestep_s)
     if sensors.realistic:
         period = sensors.period_s(dt)
         block[kernel.FS_MODE] = kernel.SENSORS_REALISTIC
@@ -286,7 +292,7 @@ def encode(
         block[j + 1] = f.time_s
         block[j + 2] = SENSORS.index(f.sensor) if f.sensor is not None else -1
         block[j + 3] = f.duration_s or 0.0
-    ud[fb : fb + kernel.FAULT_BLOCK_SIZE] = block
+    return block
 
 
 def fault_report(model: mujoco.MjModel, data: mujoco.MjData, faults=()) -> dict:

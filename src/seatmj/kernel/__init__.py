@@ -40,7 +40,6 @@ _HOMES = {
         "attach_log",
         "detach_log",
         "encode",
-        "encode_law",
         "floor_dof_coefficients",
         "floor_mode",
     ),

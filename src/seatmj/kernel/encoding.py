@@ -12,43 +12,21 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from ..damper import MREA, MRDamper, lag_coefficient
+from ..damper import MRDamper
 from ..errors import CallbackError
-from ..excitation import EXC_NONE
+from ..excitation import userdata_fields as excitation_fields
 from ..laws import Law
 from .abi import check_layout, layout
 from .userdata import (
-    DMP_FITS,
-    DMP_MREA,
-    FIELDS,
     FLOOR_BODY,
     FLOOR_DOF,
-    LAW_MAX_PARAMS,
     LOG_WIDTH,
     MAGIC_VALUE,
-    SENSOR_NAMES,
     Slot,
     refresh_stale_caches,
     userdata_size,
+    write_fields,
 )
-
-_EXC_NPARAM = dict(FIELDS)["EXC_P"]
-
-
-def encode_law(ud: np.ndarray, law: Law, damper, timestep_s: float) -> None:
-    """The law's block: its callback's address, its kind of output, the inputs it reads
-    and its parameter block ``p``."""
-    p = law.block(damper, timestep_s)
-    if len(p) > LAW_MAX_PARAMS:
-        raise CallbackError(
-            f"control law {law.name} has {len(p)} parameters; the kernel holds {LAW_MAX_PARAMS}"
-        )
-    ud[Slot.LAW_STEP] = float(law.step_address())
-    ud[Slot.LAW_OBSERVER] = float(law.observer_address())
-    ud[Slot.LAW_CRASH] = 1.0 if law.crash else 0.0
-    ud[Slot.LAW_CURRENT] = 1.0 if law.output == "current" else 0.0
-    ud[Slot.LAW_SENSORS] = sum(1 << SENSOR_NAMES.index(s) for s in law.inputs)
-    ud[Slot.LAW_P : Slot.LAW_P + len(p)] = p
 
 
 @dataclass(frozen=True)
@@ -78,6 +56,19 @@ class KernelPorts:
     stroke_sign: float = 1.0
     logged_dof: int = -1
 
+    def userdata_fields(self) -> dict[int, float]:
+        """The kernel's port fields (indices stored as floats)."""
+        return {
+            Slot.PISTON_QPOS: self.piston_qpos,
+            Slot.PISTON_DOF: self.piston_dof,
+            Slot.SEAT_DOF: self.seat_dof,
+            Slot.DAMPER_ACT: self.damper_actuator,
+            Slot.FRIC_DOF: self.friction_dof,
+            Slot.SEAT_DOF2: self.seat_dof2,
+            Slot.STROKE_SIGN: self.stroke_sign,
+            Slot.LOGGED_DOF: self.logged_dof if self.logged_dof >= 0 else self.piston_dof,
+        }
+
     @classmethod
     def on_joint(
         cls, model: mujoco.MjModel, joint: str, actuator: str | None = None, **kw
@@ -103,8 +94,9 @@ def encode(
 ) -> None:
     """Write one run's parameters and initial state into ``data.userdata``.
 
-    ``extra`` holds model-specific entries (end stop, biodynamic occupant)
-    by userdata index, as the plant builder provides them.
+    Each component gives its fields as ``{slot: value}`` (``write_fields``);
+    ``extra`` holds the model-specific ones (end stop, biodynamic occupant), as
+    the plant builder provides them.
     """
     ud = data.userdata
     need = userdata_size(model.nbody, model.nv)
@@ -113,45 +105,19 @@ def encode(
     check_layout(layout(), model, data)
     refresh_stale_caches()
     ud[:] = 0.0
-    ud[Slot.MAGIC] = MAGIC_VALUE
-    ud[Slot.NQ], ud[Slot.NV], ud[Slot.NU], ud[Slot.NBODY] = (
-        model.nq,
-        model.nv,
-        model.nu,
-        model.nbody,
-    )
-    ud[Slot.DT] = model.opt.timestep
-    ud[Slot.EXC_KIND] = excitation.kind
-    p = excitation.params()
-    if len(p) > _EXC_NPARAM:
-        raise CallbackError(f"excitation has {len(p)} parameters; the kernel holds {_EXC_NPARAM}")
-    ud[Slot.EXC_P : Slot.EXC_P + len(p)] = p
-    encode_law(ud, controller, damper, model.opt.timestep)
-    if isinstance(damper, MREA):
-        ud[Slot.DMP_KIND] = DMP_MREA
-        ud[Slot.MREA_CP] = damper.cp
-        ud[Slot.MREA_TAU] = damper.tau_s
-        ud[Slot.V_EPS], ud[Slot.I_MAX] = damper.v_eps, min(damper.fy_max_n, 1e30)
-    else:
-        ud[Slot.DMP_KIND] = DMP_FITS
-        n = damper.n_dampers
-        ud[Slot.FY3 : Slot.FY0 + 1] = [n * c for c in damper.fy_coeffs]
-        ud[Slot.CP3 : Slot.CP0 + 1] = [n * c for c in damper.cp_coeffs]
-        ud[Slot.V_EPS], ud[Slot.I_MAX] = damper.v_eps, damper.current_max
-    ud[Slot.LAG_A] = lag_coefficient(damper.tau_s, model.opt.timestep)
-    ud[Slot.FRIC_F], ud[Slot.FRIC_W] = friction_n, friction_width
-    ud[Slot.PISTON_QPOS], ud[Slot.PISTON_DOF] = ports.piston_qpos, ports.piston_dof
-    ud[Slot.SEAT_DOF], ud[Slot.DAMPER_ACT], ud[Slot.FRIC_DOF] = (
-        ports.seat_dof,
-        ports.damper_actuator,
-        ports.friction_dof,
-    )
-    ud[Slot.SEAT_DOF2] = ports.seat_dof2
-    ud[Slot.STROKE_SIGN] = ports.stroke_sign
-    ud[Slot.LOGGED_DOF] = ports.logged_dof if ports.logged_dof >= 0 else ports.piston_dof
-    for index, value in (extra or {}).items():
-        ud[index] = value
-    ud[Slot.S_VFLOOR] = excitation.initial_velocity() if excitation.kind != EXC_NONE else 0.0
+    dt = model.opt.timestep
+    header = {Slot.MAGIC: MAGIC_VALUE, Slot.NQ: model.nq, Slot.NV: model.nv}
+    header.update({Slot.NU: model.nu, Slot.NBODY: model.nbody, Slot.DT: dt})
+    header.update({Slot.FRIC_F: friction_n, Slot.FRIC_W: friction_width})
+    for fields in (
+        header,
+        excitation_fields(excitation),
+        controller.userdata_fields(damper, dt),
+        damper.userdata_fields(dt),
+        ports.userdata_fields(),
+        extra or {},
+    ):
+        write_fields(ud, fields)
     ud[Slot.FLOOR_MODE] = floor_mode(model)
     if ud[Slot.FLOOR_MODE] == FLOOR_DOF:
         ud[Slot.FLOOR_COEF : Slot.FLOOR_COEF + model.nv] = floor_dof_coefficients(model)

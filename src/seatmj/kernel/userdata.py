@@ -203,6 +203,20 @@ LOG_COLUMNS = (
 LOG_WIDTH = len(LOG_COLUMNS)
 
 
+def write_fields(ud, fields: dict[int, float], base: int = 0) -> None:
+    """Write a component's userdata fields (``{slot: value}``, at ``base + slot``).
+
+    Every component writes its block this one way: the law
+    (``Law.userdata_fields``), the damper (``MRDamper.userdata_fields``,
+    ``MREA.userdata_fields``), the excitation (``excitation.userdata_fields``), the
+    ports (``KernelPorts.userdata_fields``), the crash seat's end stop and
+    biodynamic occupant (the plant's ``userdata_extra``) and the faults and sensors
+    (``faults.userdata_fields``, relative to :func:`fault_base`).
+    """
+    for slot, value in fields.items():
+        ud[base + slot] = value
+
+
 def fault_base(nbody: int, nv: int) -> int:
     """Index of the fault/sensor block: just after the FLOOR_COEF array."""
     return HEADER_SIZE + max(nbody, nv)

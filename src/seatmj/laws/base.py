@@ -40,7 +40,7 @@ import numpy as np
 from numba import cfunc, njit, types
 
 from ..errors import ParameterError
-from ..kernel.userdata import SENSOR_NAMES
+from ..kernel.userdata import LAW_MAX_PARAMS, SENSOR_NAMES, Slot
 
 VIBRATION, CRASH = "vibration", "crash"
 FAMILIES = (VIBRATION, CRASH)
@@ -157,6 +157,24 @@ class Law(ABC):
     def block(self, damper, timestep_s: float) -> tuple[float, ...]:
         """The parameter block ``p`` the kernel passes (parameters, then any state)."""
         return tuple(self.params())
+
+    def userdata_fields(self, damper, timestep_s: float) -> dict[int, float]:
+        """The kernel's law fields: its callback's address, its kind of output, the
+        inputs it reads (a bit mask) and its parameter block ``p``."""
+        p = self.block(damper, timestep_s)
+        if len(p) > LAW_MAX_PARAMS:
+            raise ParameterError(
+                f"control law {self.name} has {len(p)} parameters; the kernel holds {LAW_MAX_PARAMS}"
+            )
+        fields = {
+            Slot.LAW_STEP: float(self.step_address()),
+            Slot.LAW_OBSERVER: float(self.observer_address()),
+            Slot.LAW_CRASH: 1.0 if self.crash else 0.0,
+            Slot.LAW_CURRENT: 1.0 if self.output == CURRENT else 0.0,
+            Slot.LAW_SENSORS: float(sum(1 << SENSOR_NAMES.index(s) for s in self.inputs)),
+        }
+        fields.update({Slot.LAW_P + i: v for i, v in enumerate(p)})
+        return fields
 
     def step_address(self) -> int:
         return callback_address(type(self).step)
