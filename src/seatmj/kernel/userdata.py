@@ -2,9 +2,9 @@
 
 Each run writes everything the compiled control step needs -- its parameters,
 its state, the addresses of its law and step log -- into its own userdata, so
-that one process-global callback serves every run (docs/physics.md 8).  The
-slots are generated from :data:`FIELDS` (and the fault/sensor block from
-:data:`FAULT_FIELDS`): nothing is numbered by hand.  :class:`Slot` and
+that one process-global callback serves every run.  The slots are generated
+from :data:`FIELDS` (and the fault/sensor block from :data:`FAULT_FIELDS`):
+nothing is numbered by hand.  :class:`Slot` and
 :class:`FaultSlot` are IntEnums, which numba compiles as constants.
 
 The block layout, in order: the header fields, then ``FLOOR_COEF`` (one
