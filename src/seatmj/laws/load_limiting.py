@@ -22,11 +22,20 @@ from .base import CRASH, CURRENT, Law, compiled_law, positive
 ALPHA_VLEA = 14.5
 """VLEA load factor [g] (Eq. 3.1; 20 % spinal-injury risk, docs/physics.md 7)."""
 
+CONSTANT_YIELD_N = 5900.0
+"""Chapter 2 constant-yield case: 5.9 kN over 2.5 N s/mm (docs/physics.md 7)."""
+
 
 class CrashLaw(Law):
     """A Chapter 3 law: a stroking load from stroke, stroke rate and floor motion."""
 
     family: ClassVar[str] = CRASH
+
+    @classmethod
+    def for_seat(cls, seat, cla_z: float | None = None) -> CrashLaw:
+        """The law for an MREA seat (``seat.seat_mass_kg``: the occupied seat mass [kg]),
+        as the crash runs build it by name; ``cla_z`` the CLA's gain Z [1/m]."""
+        return cls()
 
     def load(self, stroke: float, rate: float, a_floor: float, v_floor_down: float) -> float:
         """Desired stroking load [N] >= 0 (the law's plain-Python function): compression
@@ -63,7 +72,7 @@ def constant_load(t, stroke, rate, rel_vel, abs_vel, floor_vel, floor_accel, p):
 class ConstantYield(CrashLaw):
     """Constant yield force ``yield_n`` [N] on top of the viscous floor (Chapter 2 MREA)."""
 
-    yield_n: float = 5900.0
+    yield_n: float = CONSTANT_YIELD_N
     name: ClassVar[str] = "constant-yield"
     output: ClassVar[str] = CURRENT  # sets the yield directly
     step: ClassVar = constant_load
@@ -88,6 +97,10 @@ class Vlea(CrashLaw):
 
     def __post_init__(self) -> None:
         positive("VLEA load", self.load_n, "N")
+
+    @classmethod
+    def for_seat(cls, seat, cla_z: float | None = None) -> Vlea:
+        return cls.for_mass(seat.seat_mass_kg)
 
     @classmethod
     def for_mass(cls, mass_kg: float, alpha_g: float = ALPHA_VLEA) -> Vlea:
@@ -142,6 +155,10 @@ class Vpea(CrashLaw):
             )
 
     @classmethod
+    def for_seat(cls, seat, cla_z: float | None = None) -> Vpea:
+        return cls.for_mass(seat.seat_mass_kg)
+
+    @classmethod
     def for_mass(cls, mass_kg: float, g_start=16.0, g_notch=12.5, g_end=16.0, **kw) -> Vpea:
         positive("mass", mass_kg, "kg")
         w = G * mass_kg
@@ -182,6 +199,12 @@ class Cla(CrashLaw):
         positive("CLA cap", self.cap_n, "N")
         if not self.min_speed >= 0:
             raise ParameterError(f"CLA minimum velocity must be >= 0, got {self.min_speed}")
+
+    @classmethod
+    def for_seat(cls, seat, cla_z: float | None = None) -> Cla:
+        if cla_z is None:
+            raise ParameterError("the CLA law needs its gain Z (or let the tool tune it)")
+        return cls.for_mass(seat.seat_mass_kg, cla_z)
 
     @classmethod
     def for_mass(cls, mass_kg: float, z: float, min_speed: float = CLA_MIN_SPEED_M_PER_S) -> Cla:

@@ -27,11 +27,13 @@ from typing import ClassVar
 from numba import njit
 
 from ..errors import ParameterError
-from ..occupants import CUSHION_N_PER_M, CUSHION_N_S_PER_M
+from ..occupants import CUSHION_N_PER_M, CUSHION_N_S_PER_M, SEAT_STROKING_MASS_KG
 from ..units import G
 from .base import JIT_OPTIONS, compiled_law, compiled_observer, positive
 from .load_limiting import ALPHA_VLEA, CrashLaw
 
+STROKE_TARGET_FRACTION = 0.98
+"""Stroke-target law aims at 98 % of the available stroke (a 2 % margin to the stop)."""
 STROKE_TARGET_PERIOD_S = 1e-3
 """Default update period of the stroke-target law [s] (1 kHz; seatmj default).  Its
 prediction is the costly part of a step; the held load changes by a fraction of
@@ -285,6 +287,37 @@ class StrokeTarget(CrashLaw):
         positive("cushion stiffness", self.cushion_n_per_m, "N/m")
         if not self.cushion_n_s_per_m >= 0:
             raise ParameterError(f"cushion damping must be >= 0, got {self.cushion_n_s_per_m}")
+
+    @classmethod
+    def for_seat(
+        cls,
+        seat,
+        cla_z: float | None = None,
+        fraction: float = STROKE_TARGET_FRACTION,
+        weight_error: float = 0.0,
+        cushion: tuple[float, float] | None = None,
+    ) -> StrokeTarget:
+        """The law for an MREA seat (``seat_mass_kg`` [kg], ``stroke_m`` [m],
+        ``occupant_model``): aimed at ``fraction`` of its stroke, with the seat pan and
+        cushion of its occupant model (one rigid mass for the lumped one).
+
+        ``weight_error``: the weight sensor's relative error (the law believes the
+        occupied seat weighs ``(1 + weight_error) M``); ``cushion``: the (stiffness
+        [N/m], damping [N s/m]) the law assumes, None: Table 1.1's (a seat cannot
+        measure its cushion, so the law keeps the nominal one whatever the seat has).
+        """
+        if not 0 < fraction <= 1:
+            raise ParameterError(f"stroke-target fraction must be in (0, 1], got {fraction}")
+        if not -0.5 < weight_error < 0.5:
+            raise ParameterError(f"weight error must be within +-50 %, got {weight_error}")
+        k_c, c_c = cushion if cushion is not None else (CUSHION_N_PER_M, CUSHION_N_S_PER_M)
+        return cls(
+            seat.seat_mass_kg * (1.0 + weight_error),
+            fraction * seat.stroke_m,
+            seat_mass_kg=SEAT_STROKING_MASS_KG if seat.occupant_model == "biodynamic" else None,
+            cushion_n_per_m=k_c,
+            cushion_n_s_per_m=c_c,
+        )
 
     @property
     def cap(self) -> float:
