@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from seatmj import kernel
-from seatmj.controllers import Skyhook
+from seatmj.controllers import FieldOff, Skyhook
 from seatmj.damper import MRDamper, current_for_force, lag_coefficient
 from seatmj.errors import ParameterError
 from seatmj.excitation import NoExcitation
@@ -100,8 +100,6 @@ def test_lag_step_response(tau, sdof_50m):
 
 def _kernel_userdata(plant, damper, controller=None):
     import mujoco
-
-    from seatmj.controllers import FieldOff
 
     data = mujoco.MjData(plant.model)
     kernel.encode(plant.model, data, plant.ports, NoExcitation(), controller or FieldOff(), damper)

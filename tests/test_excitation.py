@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import mujoco
 import numpy as np
 import pytest
@@ -77,8 +79,6 @@ def _free_mass_plant():
     spec.joint("seat_z").springref = 0.0
     spec.option.gravity = [0, 0, 0]
     spec.nuserdata = plant.model.nuserdata
-    from dataclasses import replace
-
     return replace(plant, model=spec.compile())
 
 

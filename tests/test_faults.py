@@ -34,6 +34,7 @@ from seatmj.faults import (
     STUCK_SAMPLES,
     Fault,
     parse_faults,
+    safe_yield_n,
 )
 from seatmj.sensors import REALISTIC
 from seatmj.simulation import Simulation
@@ -204,8 +205,6 @@ def test_nan_sensor_in_a_crash_falls_back_to_a_constant_yield(law, sensor):
     if used:
         assert fallbacks[0]["safe_state"] == "constant yield"
         after = result.series["time_s"] > fallbacks[0]["start_s"]
-        from seatmj.faults import safe_yield_n
-
         np.testing.assert_allclose(
             result.series["yield_force_n"][after], safe_yield_n(controller), rtol=1e-12
         )

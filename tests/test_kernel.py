@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import importlib
 import threading
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import ClassVar
 
 import mujoco
@@ -20,6 +20,7 @@ from seatmj.laws import FieldOff, VibrationLaw
 from seatmj.laws.vibration import skyhook
 from seatmj.models import SdofSeat
 from seatmj.runners import build_controller
+from seatmj.sh60 import SH60Seat
 from seatmj.simulation import Simulation
 
 from .conftest import A_02G, assert_dissipative
@@ -176,8 +177,6 @@ def test_kernel_leaves_foreign_data_alone(sdof_50m):
 
 
 def test_layout_check_rejects_a_wrong_offset(sdof_50m):
-    from dataclasses import replace
-
     data = mujoco.MjData(sdof_50m.model)
     bad = replace(kernel.layout(), qvel=kernel.layout().qpos)
     with pytest.raises(CallbackError, match="qvel"):
@@ -188,8 +187,6 @@ def test_layout_check_rejects_a_wrong_offset(sdof_50m):
 def test_fast_path_matches_reference_on_the_retrofit_seat(law):
     """The multibody seat: per-body floor forces (xfrc) in the reference, per-dof in neither
     (hinges make the kernel use xfrc too), skyhook on suspension + FLEA velocity."""
-    from seatmj.sh60 import SH60Seat
-
     plant = SH60Seat("retrofit").build()
     controller = _controllers(plant)[law]
     runs = [

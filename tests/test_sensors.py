@@ -18,6 +18,7 @@ from seatmj.excitation import NoExcitation, Sine
 from seatmj.runners import build_controller
 from seatmj.sensors import REALISTIC, SensorModel, ideal_limit
 from seatmj.simulation import Simulation
+from seatmj.sweep import run_sweep
 from seatmj.units import G
 
 from .conftest import A_02G
@@ -184,8 +185,6 @@ def test_bad_sensor_model_is_a_clear_error(kw, message):
 def test_a_realistic_sweep_point_settles_on_its_average(sdof_50m):
     """Noise makes single blocks scatter; the averaged |T| settles (sweep.NOISY_RTOL),
     and two noise seeds agree to the average's precision (~0.5 % at 4P)."""
-    from seatmj.sweep import run_sweep
-
     plant = sdof_50m
     sky = _laws(plant)["skyhook"]
     runs = [
