@@ -16,7 +16,7 @@ import pytest
 from seatmj import cli, laws
 from seatmj.crash import MreaSeat, crash_pulse, run_crash
 from seatmj.damper import MREA, MRDamper
-from seatmj.errors import ParameterError
+from seatmj.errors import ParameterError, SimulationError
 from seatmj.excitation import LogSweep, Sine
 from seatmj.laws import ConstantYield, Skyhook
 from seatmj.simulation import Simulation
@@ -200,6 +200,23 @@ def test_bad_control_params_give_one_clear_error(tmp_path, params, message, sdof
     for p in params:
         argv += ["--control-param", p]
     assert cli.main([*argv, "--quiet"]) == 2
+
+
+def test_reading_p_beyond_the_parameters_is_an_error(tmp_path, sdof_50m):
+    """At rest (checked when the law is built): a clear error.  Only while moving (a
+    branch not taken at rest): the run stops with an error, never reads other memory."""
+    at_rest = _law_file(tmp_path, "def force(t, rel_vel, abs_vel, stroke, p):\n    return p[1]\n")
+    with pytest.raises(ParameterError, match=r"reads p beyond the 1 parameter\(s\) given"):
+        laws.custom(f"{at_rest}:force", params={"c": 1.0})
+    moving = _law_file(
+        tmp_path,
+        "def force(t, rel_vel, abs_vel, stroke, p):\n"
+        "    if rel_vel > 0.0:\n        return p[3] * rel_vel\n    return p[0] * rel_vel\n",
+        "moving.py",
+    )
+    law = laws.custom(f"{moving}:force", params={"c": 1000.0})
+    with pytest.raises(SimulationError, match="non-finite force"):
+        Simulation(sdof_50m, Sine(A_02G, 4.3), law).step(4000)
 
 
 def test_control_param_needs_a_user_law(tmp_path):

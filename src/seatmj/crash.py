@@ -946,7 +946,7 @@ class CrashJob:
             raise ParameterError(
                 f"unknown crash control {self.control!r}; choose one of {', '.join(CRASH_CONTROLLERS)}"
             )
-        if self.seat == "retrofit" and self.control not in (None, *VIBRATION_CONTROLLERS):
+        elif self.seat == "retrofit" and self.control not in (None, *VIBRATION_CONTROLLERS):
             raise ParameterError(
                 f"the retrofit's MR damper takes {', '.join(VIBRATION_CONTROLLERS)}; "
                 "the crash laws drive the MREA seat (--seat mrea)"

@@ -111,6 +111,9 @@ def control_step(t, qpos, qvel, ctrl, qfrc_applied, xfrc_applied, ud, qfrc_const
                 m_a0,
                 law_p,
             )
+            if not math.isfinite(out):  # a user's law returned NaN or failed
+                ud[Slot.ERR] = ERR_NONFINITE
+                out = 0.0
             if ud[Slot.LAW_CURRENT] != 0.0:
                 current = min(max(out, 0.0), ud[Slot.I_MAX])
             elif crash:

@@ -185,7 +185,10 @@ ERR_OK = 0
 ERR_NONFINITE = 1
 ERR_LOG_FULL = 2
 ERROR_MESSAGES = {
-    ERR_NONFINITE: "the control law produced a non-finite force (the run diverged)",
+    ERR_NONFINITE: (
+        "the control law produced a non-finite force (the run diverged, or a user's law "
+        "returned NaN or failed, e.g. read p beyond its parameters)"
+    ),
     ERR_LOG_FULL: "the step log overflowed (internal error: batch larger than the log)",
 }
 

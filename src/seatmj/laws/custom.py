@@ -114,23 +114,45 @@ def _check_arguments(fn, family: str, where: str) -> None:
 
 
 def _compile(fn, family: str, n: int, where: str):
-    """The law's C callback: an adapter from the kernel's uniform signature to the user's."""
+    """The user's function compiled (index checks on ``p``) and the law's C callback: an
+    adapter from the kernel's uniform signature to the user's.  An exception inside the
+    compiled law (``p`` read beyond its ``n`` values) returns NaN: the kernel stops the
+    run with a non-finite-force error."""
     try:
-        user = njit(error_model="numpy")(fn)
+        user = njit(boundscheck=True, error_model="numpy")(fn)
         if family == VIBRATION:
 
             def adapter(t, stroke, rate, rel_vel, abs_vel, floor_vel, floor_accel, p):
-                return float(user(t, rel_vel, abs_vel, stroke, carray(p, (n,))))
+                try:
+                    return float(user(t, rel_vel, abs_vel, stroke, carray(p, (n,))))
+                except Exception:
+                    return math.nan
         else:
 
             def adapter(t, stroke, rate, rel_vel, abs_vel, floor_vel, floor_accel, p):
-                return float(user(t, stroke, rate, floor_accel, floor_vel, carray(p, (n,))))
+                try:
+                    return float(user(t, stroke, rate, floor_accel, floor_vel, carray(p, (n,))))
+                except Exception:
+                    return math.nan
 
-        return cfunc(LAW_SIGNATURE, error_model="numpy")(adapter)
+        return user, cfunc(LAW_SIGNATURE, error_model="numpy")(adapter)
     except Exception as exc:  # numba's typing and lowering errors: one line naming it
         lines = [s.strip() for s in str(exc).splitlines() if s.strip()]
         detail = next((s for s in lines if not s.startswith("During:")), type(exc).__name__)
         raise ParameterError(f"{where}: numba cannot compile it: {detail}") from None
+
+
+def _trial(user, family: str, values: tuple[float, ...], where: str) -> None:
+    """Call the compiled law once (at rest, t = 0) so an error shows before any run."""
+    p = np.asarray(values, dtype=np.float64)
+    try:
+        user(*(0.0,) * (len(ARGUMENTS[family]) - 1), p)
+    except IndexError:
+        raise ParameterError(
+            f"{where}: it reads p beyond the {len(values)} parameter(s) given (--control-param)"
+        ) from None
+    except Exception as exc:  # the user's code: any error it raises is reported
+        raise ParameterError(f"{where}: fails at rest: {type(exc).__name__}: {exc}") from None
 
 
 @dataclass(frozen=True)
@@ -175,7 +197,7 @@ class CustomLaw(Law):
                     f"{where}: parameter {name} must be a finite number, got {value!r}"
                 )
         object.__setattr__(self, "param_values", tuple(float(v) for v in self.param_values))
-        self._compiled()  # every error now, before any run
+        _trial(self._compiled()[1], self.family, self.param_values, f"control law {self.name}")
 
     @property
     def name(self) -> str:
@@ -210,11 +232,11 @@ class CustomLaw(Law):
                 where = f"control law {self.name}"
                 fn = _load_function(path, self.function)
                 _check_arguments(fn, self.family, where)
-                _COMPILED[key] = (fn, _compile(fn, self.family, len(self.param_values), where))
+                _COMPILED[key] = (fn, *_compile(fn, self.family, len(self.param_values), where))
             return _COMPILED[key]
 
     def step_address(self) -> int:
-        return self._compiled()[1].address
+        return self._compiled()[2].address
 
     def evaluate(self, inputs: ControlInputs, p=None) -> float:
         fn = self._compiled()[0]
