@@ -230,6 +230,9 @@ _GOOD = 'kind = "crash"\n[base]\npulse = "minor"\n'
             "mass_kg: repeated",
         ),
         ("kind = 'crash'\n[base\n", "not valid TOML"),
+        (_GOOD + "faults = 'power-loss@0'\n", "[base] faults: expected a list of fault texts"),
+        (_GOOD + "faults = ['power-loss']\n", "[base] faults: fault 'power-loss' must read"),
+        (_GOOD + "[grid]\nfaults = [['sensor-nan@0:bogus']]\n", "[grid] faults: sensor-nan"),
     ],
 )
 def test_bad_study_files_exit_2_with_one_line(text, field, tmp_path, capsys):
@@ -358,3 +361,32 @@ def test_sweep_seat_parameters_by_dotted_name():
     from seatmj.sh60 import CALIBRATED
 
     assert jobs[0].seat_params.cg_offset_m == CALIBRATED.cg_offset_m  # the rest: calibrated
+
+
+def test_study_faults_reach_the_run():
+    """``faults`` in a study file are the CLI's ``--fault`` texts.  Physics: a power loss
+    at t = 0 leaves the MREA's coil unpowered (no current was flowing), so a VLEA drop
+    with it is the passive drop (the viscous floor Cp v alone, docs/physics.md 7), and
+    both differ from the powered VLEA drop."""
+    spec = study.parse_study(
+        {
+            "kind": "crash",
+            "base": {"pulse": "minor", "occupant": "50m"},
+            "grid": {"control": ["vlea", "passive"], "faults": [["power-loss@0"], []]},
+        }
+    )
+    assert spec.grid["faults"] == [["power-loss@0"], []]
+    rows = {
+        (c.inputs["control"], bool(c.inputs["faults"])): study.run_case("crash", c.id, c.inputs)
+        for c in spec.cases()
+    }
+    assert all(r["status"] == "ok" for r in rows.values())
+    stroke = {k: r["metrics"]["stroke_used_m"] for k, r in rows.items()}
+    assert stroke[("vlea", True)] == pytest.approx(stroke[("passive", False)], rel=1e-9)
+    assert stroke[("passive", True)] == pytest.approx(stroke[("passive", False)], rel=1e-9)
+    assert abs(stroke[("vlea", False)] - stroke[("vlea", True)]) > 0.01  # 10 mm: powered
+
+
+def test_sweep_study_faults_reach_the_job():
+    job = study.make_job("sweep", {"faults": ["power-loss@0.5"], "frequencies_hz": [4.0]})
+    assert [f.spec() for f in job.faults] == ["power-loss@0.5"]

@@ -20,6 +20,8 @@ A study file (TOML) names the kind of run and the inputs of its cases::
 The fields are those of :class:`seatmj.crash.CrashJob` (``kind = "crash"``) or
 :class:`seatmj.runners.SweepJob` (``kind = "sweep"``; the multibody seat's
 parameters as ``"seat_params.<name>"``, e.g. ``"seat_params.suspension_stiffness_n_per_m"``).
+``faults`` is a list of ``--fault`` texts (``faults = ["power-loss@0.05"]``; a grid
+of such lists varies them), read by :meth:`seatmj.faults.Fault.parse`.
 With both a grid and a sample, every grid point runs every sample point.
 
 Storage (``run_study``): one JSON per case under ``DIR/cases/``, named by a
@@ -55,12 +57,14 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from .errors import ParameterError, SeatmjError
+from .faults import parse_faults
 
 KINDS = ("crash", "sweep")
 """Kinds of run a study can hold (``ride`` joins once it exists)."""
 
 TABLES = ("kind", "base", "grid", "sample")
 SEAT_PARAMS_PREFIX = "seat_params."
+FAULTS_FIELD = "faults"
 CASES_DIR = "cases"
 RESULTS_CSV = "results.csv"
 STUDY_JSON = "study.json"
@@ -112,8 +116,16 @@ def is_numeric(hint) -> bool:
     return float in _type_args(hint)
 
 
-def _coerce(where: str, value, hint):
-    """``value`` as the field's type, canonical for hashing (ints of float fields -> float)."""
+def _coerce(where: str, value, hint, key: str = ""):
+    """``value`` as the field's type, canonical for hashing (ints of float fields -> float;
+    faults as their canonical ``--fault`` texts)."""
+    if key == FAULTS_FIELD:
+        if not (isinstance(value, list) and all(isinstance(v, str) for v in value)):
+            raise StudyError(f"{where}: expected a list of fault texts, got {value!r}")
+        try:
+            return [fault.spec() for fault in parse_faults(value)]
+        except ParameterError as exc:
+            raise StudyError(f"{where}: {exc}") from None
     for t in _type_args(hint):
         if t is float and isinstance(value, (int, float)) and not isinstance(value, bool):
             if not math.isfinite(value):
@@ -237,7 +249,7 @@ def parse_study(data: dict, source: str = "study") -> StudySpec:
     base = {}
     for key, value in tables["base"].items():
         where, hint = field("base", key)
-        base[key] = _coerce(where, value, hint)
+        base[key] = _coerce(where, value, hint, key)
     grid = {}
     for key, values in tables["grid"].items():
         where, hint = field("grid", key)
@@ -245,7 +257,7 @@ def parse_study(data: dict, source: str = "study") -> StudySpec:
             raise StudyError(f"{where}: expected a list of values, got {values!r}")
         if not values:
             raise StudyError(f"{where}: empty grid")
-        coerced = [_coerce(where, v, hint) for v in values]
+        coerced = [_coerce(where, v, hint, key) for v in values]
         if len({json.dumps(v) for v in coerced}) != len(coerced):
             raise StudyError(f"{where}: repeated value")
         grid[key] = coerced
@@ -310,6 +322,8 @@ def load_study(path: Path) -> StudySpec:
 def make_job(kind: str, inputs: dict):
     """The job of a case (raises ParameterError for invalid inputs)."""
     kwargs = dict(inputs)
+    if FAULTS_FIELD in kwargs:
+        kwargs[FAULTS_FIELD] = parse_faults(kwargs[FAULTS_FIELD])
     if kind == "crash":
         from .crash import CrashJob
 
@@ -321,8 +335,8 @@ def make_job(kind: str, inputs: dict):
     from .sh60 import CALIBRATED
 
     n = len(SEAT_PARAMS_PREFIX)
-    params = {k[n:]: v for k, v in inputs.items() if k.startswith(SEAT_PARAMS_PREFIX)}
-    kwargs = {k: v for k, v in inputs.items() if not k.startswith(SEAT_PARAMS_PREFIX)}
+    params = {k[n:]: v for k, v in kwargs.items() if k.startswith(SEAT_PARAMS_PREFIX)}
+    kwargs = {k: v for k, v in kwargs.items() if not k.startswith(SEAT_PARAMS_PREFIX)}
     if "frequencies_hz" in kwargs:
         kwargs["frequencies_hz"] = tuple(kwargs["frequencies_hz"])
     if "mass_kg" in kwargs and "occupant" not in kwargs:
