@@ -11,17 +11,55 @@ import math
 from dataclasses import dataclass
 
 from .errors import ParameterError
+from .hardware import SEAT_STROKING_MASS_KG
+from .parameters import parameter
 from .units import G
 
-SEAT_STROKING_MASS_KG = 11.5
-"""Stroking part of the unarmored SH-60 crew seat [kg] (docs/physics.md 1)."""
+__all__ = [
+    "BODY_FRACTION_ON_SEAT",
+    "CRASH_CUSHION",
+    "CUSHION_N_PER_M",
+    "CUSHION_N_S_PER_M",
+    "EQUIPMENT_KG",
+    "FOAM_CUSHION",
+    "OCCUPANTS",
+    "SEAT_STROKING_MASS_KG",
+    "CrashCushion",
+    "FoamCushion",
+    "Occupant",
+    "get_occupant",
+]
 
-CUSHION_N_PER_M, CUSHION_N_S_PER_M = 37.7e3, 159.0
-"""The crash cushion under the occupant (Table 1.1, K2c [N/m] and C2c [N s/m]).
 
-Those biodynamic values "have been generated for high amplitude excitations"
-(dissertation 1.4.2): seatmj uses them for crash only.  Vibration runs use
-:class:`FoamCushion`."""
+@dataclass(frozen=True)
+class CrashCushion:
+    """The crash cushion under the occupant (Table 1.1).
+
+    Those biodynamic values "have been generated for high amplitude excitations"
+    (dissertation 1.4.2): seatmj uses them for crash only.  Vibration runs use
+    :class:`FoamCushion`.
+
+    Attributes:
+        stiffness_n_per_m: K2c [N/m].
+        damping_n_s_per_m: C2c [N s/m].
+    """
+
+    stiffness_n_per_m: float = parameter(
+        37.7e3, "N/m", "published", "Table 1.1 K2c: the crash cushion (crash only)"
+    )
+    damping_n_s_per_m: float = parameter(
+        159.0, "N s/m", "published", "Table 1.1 C2c: the crash cushion (crash only)"
+    )
+
+
+CRASH_CUSHION = CrashCushion()
+"""Table 1.1's crash cushion."""
+
+CUSHION_N_PER_M, CUSHION_N_S_PER_M = (
+    CRASH_CUSHION.stiffness_n_per_m,
+    CRASH_CUSHION.damping_n_s_per_m,
+)
+"""The crash cushion's K2c [N/m] and C2c [N s/m] (:data:`CRASH_CUSHION`)."""
 
 
 @dataclass(frozen=True)
@@ -48,9 +86,43 @@ class FoamCushion:
         loss_factor: eta [-].
     """
 
-    ref_compression_m: float = 5.0e-3
-    initial_stiffness_n_per_m: float = 10.0e3
-    loss_factor: float = 0.25
+    ref_compression_m: float = parameter(
+        5.0e-3,
+        "m",
+        "estimate",
+        (
+            "exponential foam law length: with the dead weight it puts the cushion's "
+            "tangent stiffness at 80-220 kN/m for the 50th male (a 5.5-9 Hz dead-mass-on-"
+            "foam resonance), 'much stiffer than the 70 N/mm suspension spring at "
+            "vibration amplitudes' (dissertation 1.4.2); seat-foam dynamic stiffness of "
+            "order 10^5 N/m under a seated load (Griffin, Handbook of Human Vibration, "
+            "1990, ch. 9 seat cushions; resonance with a rigid mass typically 5-10 Hz)"
+        ),
+        range=(0.003, 0.008),
+    )
+    initial_stiffness_n_per_m: float = parameter(
+        10.0e3,
+        "N/m",
+        "estimate",
+        (
+            "uncompressed foam stiffness F0/x_r of a 50-80 mm seat cushion (the low-load "
+            "linear-elastic range of flexible PU foam, Gibson & Ashby, Cellular Solids, "
+            "1997)"
+        ),
+        range=(3000.0, 30000.0),
+        zero_ok=True,
+    )
+    loss_factor: float = parameter(
+        0.25,
+        "-",
+        "estimate",
+        (
+            "flexible polyurethane seat foam, loss factor 0.15-0.4 (damping ratio "
+            "0.08-0.2) measured on foam seat cushions (Griffin 1990; Gibson & Ashby 1997 "
+            "for the viscoelastic loss of PU foams)"
+        ),
+        range=(0.15, 0.4),
+    )
 
     def __post_init__(self) -> None:
         if not (self.ref_compression_m > 0 and self.initial_stiffness_n_per_m >= 0):
@@ -75,32 +147,7 @@ class FoamCushion:
 
 
 FOAM_CUSHION = FoamCushion()
-"""The vibration cushion's estimates (ranges and sources: ``FOAM_RANGES``, ``FOAM_SOURCES``)."""
-
-FOAM_RANGES = {
-    "ref_compression_m": (3.0e-3, 8.0e-3),
-    "initial_stiffness_n_per_m": (3.0e3, 30.0e3),
-    "loss_factor": (0.15, 0.40),
-}
-FOAM_SOURCES = {
-    "ref_compression_m": (
-        "exponential foam law length: with the dead weight it puts the cushion's tangent "
-        "stiffness at 80-220 kN/m for the 50th male (a 5.5-9 Hz dead-mass-on-foam "
-        "resonance), 'much stiffer than the 70 N/mm suspension spring at vibration "
-        "amplitudes' (dissertation 1.4.2); seat-foam dynamic stiffness of order 10^5 N/m "
-        "under a seated load (Griffin, Handbook of Human Vibration, 1990, ch. 9 seat "
-        "cushions; resonance with a rigid mass typically 5-10 Hz)"
-    ),
-    "initial_stiffness_n_per_m": (
-        "uncompressed foam stiffness F0/x_r of a 50-80 mm seat cushion (the low-load "
-        "linear-elastic range of flexible PU foam, Gibson & Ashby, Cellular Solids, 1997)"
-    ),
-    "loss_factor": (
-        "flexible polyurethane seat foam, loss factor 0.15-0.4 (damping ratio 0.08-0.2) "
-        "measured on foam seat cushions (Griffin 1990; Gibson & Ashby 1997 for the "
-        "viscoelastic loss of PU foams)"
-    ),
-}
+"""The vibration cushion's estimates (their provenance: the fields' metadata)."""
 
 BODY_FRACTION_ON_SEAT = 0.71
 """Fraction of body mass carried by the seat pan (docs/physics.md 4, 5)."""

@@ -20,40 +20,47 @@ checks that they agree); parameters are applied to them through ``MjSpec``.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, fields, replace
+from collections.abc import Mapping
+from dataclasses import dataclass, replace
 from pathlib import Path
+from types import MappingProxyType
 
 import mujoco
 import numpy as np
+from scipy.optimize import brentq
 
+from .controllers import ALPHA_VLEA
+from .damper import V_EPS_M_PER_S
 from .errors import ParameterError
+from .hardware import SH60_HARDWARE, SeatHardware
 from .kernel import KernelPorts
 from .models import Channel, Plant, compile_spec, load_spec, model_file
+from .modes import modal_analysis
 from .occupants import (
-    CUSHION_N_PER_M,
-    CUSHION_N_S_PER_M,
-    FOAM_CUSHION,
-    FOAM_RANGES,
-    FOAM_SOURCES,
     SEAT_STROKING_MASS_KG,
+    CrashCushion,
     FoamCushion,
     get_occupant,
 )
-from .units import N_PER_MM, G
+from .parameters import Provenance, check_positive, parameter, provenance_of, same_as
+from .published import FIG_2_4_FRICTION_N
+from .simulation import Simulation
+from .units import G
 
 VARIANTS = ("unmodified", "retrofit")
 """Multibody seat variants (one MJCF file each)."""
 
 CALIBRATION_OCCUPANT = "50m"
-CALIBRATION_SEAT_MASS_KG = SEAT_STROKING_MASS_KG + 68.5
-"""Effective occupied seat mass of the calibration case [kg]: 11.5 kg seat +
-68.5 kg dead weight of the 50th male (docs/physics.md 1, 6)."""
+CALIBRATION_SEAT_MASS_KG = SEAT_STROKING_MASS_KG + get_occupant(CALIBRATION_OCCUPANT).dead_weight_kg
+"""Effective occupied seat mass of the calibration case [kg]: the stroking seat +
+the 50th male's test-stand dead weight (docs/physics.md 1.1, 6)."""
 
-VLEA_LOAD_FACTOR = 14.5
-"""FLEA/VLEA stroking load in g of the effective seat mass (docs/physics.md 1, 3)."""
+VLEA_LOAD_FACTOR = ALPHA_VLEA
+"""FLEA/VLEA stroking load in g of the effective seat mass (its home:
+``seatmj.controllers.ALPHA_VLEA``, Eq. 3.1)."""
 
-HANDOVER_FLOOR_G = 2.0
-"""Floor input at which the spring cap bottoms (docs/physics.md 1)."""
+HANDOVER_FLOOR_G = SH60_HARDWARE.handover_floor_g
+"""Floor input at which the spring cap bottoms [g] (``seatmj.hardware``)."""
 
 _ROLLERS = tuple(
     f"roller_{side}_{level}_{face}"
@@ -62,23 +69,21 @@ _ROLLERS = tuple(
     for face in ("front", "rear")
 )
 
-COLUMN_HALF_DEPTH_M = 0.025
-ROLLER_RADIUS_M = 0.02
-
-
 STRUCTURAL_REFERENCE_HZ = 8.5
 """Frequency at which a structural loss factor is turned into a viscous
 coefficient, ``c = eta k / (2 pi f)`` [Hz]: the middle of the 6-11 Hz rocking
-band, where the structure's damping matters (docs/physics.md 1)."""
+band, where the structure's damping matters (docs/physics.md 1.1)."""
 
 
 @dataclass(frozen=True)
 class SeatParameters:
     """Physical parameters of the SH-60 multibody seat (SI units).
 
-    Every field has a provenance and a range in :data:`PARAMETERS` (published,
-    derived, estimate or calibrated).  At most four are calibrated, on the
-    calibration case only (50th male, 0.2 g, no cushion).
+    Every field carries its provenance (unit, kind, source, range) in its
+    metadata (:mod:`seatmj.parameters`; the table: :data:`PARAMETERS`,
+    generated into ``mjcf/README.md`` by ``python -m seatmj.provenance --write``).
+    At most four are calibrated, on the calibration case only (50th male, 0.2 g,
+    no cushion).
 
     Attributes:
         cg_offset_m: occupant CG forward of the column line, d [m].
@@ -96,7 +101,8 @@ class SeatParameters:
         roller_friction: effective Coulomb coefficient of each roller on its
             column (rolling + bearing + skidding), friction force = mu N [-].
         structural_loss_factor: loss factor eta of the roller mounts, the pan
-            flexure and the crossbeam [-]; viscous ``eta k / (2 pi 8.5 Hz)``.
+            flexure and the crossbeam [-]; viscous ``eta k / (2 pi f)`` at
+            :data:`STRUCTURAL_REFERENCE_HZ`.
         flexure_stiffness_n_m_per_rad: seat-pan flexure [N m/rad].
         flexure_preload_nm: moment at which the pan is level [N m] (None: the
             calibration occupant's static moment).
@@ -118,51 +124,147 @@ class SeatParameters:
         timestep_s: integration step [s].
     """
 
-    cg_offset_m: float = 0.150
-    occupant_height_m: float = 0.10
-    flea_pin_x_m: float = 0.08
-    flea_pin_drop_m: float = 0.35
-    flea_length_m: float = 0.66
-    crossbeam_stiffness_n_m_per_rad: float = 2.0e4
-    roller_clearance_m: float = 1.5e-3
-    roller_stiffness_n_per_m: float = 128130.0
-    roller_friction: float = 0.026
-    structural_loss_factor: float = 0.02
-    flexure_stiffness_n_m_per_rad: float = 16330.0
-    flexure_preload_nm: float | None = None
-    suspension_stiffness_n_per_m: float = 70.0 * N_PER_MM
-    spring_cap_mass_kg: float = 1.0
-    handover_travel_m: float | None = None
-    flea_load_n: float = VLEA_LOAD_FACTOR * G * CALIBRATION_SEAT_MASS_KG
-    cushion_stiffness_n_per_m: float = CUSHION_N_PER_M
-    cushion_damping_n_s_per_m: float = CUSHION_N_S_PER_M
-    foam_ref_compression_m: float = FOAM_CUSHION.ref_compression_m
-    foam_initial_stiffness_n_per_m: float = FOAM_CUSHION.initial_stiffness_n_per_m
-    foam_loss_factor: float = FOAM_CUSHION.loss_factor
-    damper_lag_s: float = 0.0075
-    timestep_s: float = 1e-4
-    provenance: dict = field(default_factory=dict, compare=False, repr=False)
+    cg_offset_m: float = parameter(
+        0.150,
+        "m",
+        "calibrated",
+        "occupant CG forward of the column line: 4P and rocking entries of the calibration "
+        "case (experiments/calibrate_sh60.py); the search range is the pan's occupied "
+        "length (pan root to ~0.26 m)",
+        range=(0.12, 0.26),
+        zero_ok=True,
+    )
+    occupant_height_m: float = parameter(
+        0.10,
+        "m",
+        "estimate",
+        "dead-weight stack CG above the pan (plates 0.1-0.3 m tall)",
+        range=(0.06, 0.15),
+        zero_ok=True,
+    )
+    flea_pin_x_m: float = parameter(
+        0.08,
+        "m",
+        "estimate",
+        "FLEA lower pin at the base of the stroking seat (dissertation 4.1): between the "
+        "column front face and the pan root, drawing scale",
+        range=(0.04, 0.10),
+        zero_ok=True,
+    )
+    flea_pin_drop_m: float = parameter(
+        0.35,
+        "m",
+        "estimate",
+        "FLEA lower pin at pan level below the carriage centre",
+        range=(0.30, 0.38),
+    )
+    flea_length_m: float = parameter(
+        0.66,
+        "m",
+        "estimate",
+        "pin to pin: column top / spring cap to the seat base",
+        range=(0.55, 0.72),
+    )
+    crossbeam_stiffness_n_m_per_rad: float = parameter(
+        2.0e4,
+        "N m/rad",
+        "estimate",
+        "caps + crossbeam in rotation under the FLEA-load moment; a 0.36 m aluminium tube "
+        "between the caps and their column guides (it enters as a vertical stiffness "
+        "k / x_pin^2 at the FLEA pin)",
+        range=(5e3, 1e5),
+    )
+    roller_clearance_m: float = parameter(
+        1.5e-3,
+        "m",
+        "estimate",
+        "the 'large clearances' of the roller-column fit (docs/physics.md 1.1); not "
+        "identifiable from the calibration case (issue 9)",
+        range=(0.5e-3, 3.0e-3),
+        zero_ok=True,
+    )
+    roller_stiffness_n_per_m: float = parameter(
+        128130.0,
+        "N/m",
+        "derived",
+        "placed so the rigid-body pitch mode of the unmodified 50th-male seat is at the "
+        "published pitch mode (seatmj.hardware; docs/physics.md 1.1), frictionless "
+        "linearization (seatmj.sh60.roller_stiffness_for_pitch_mode)",
+    )
+    roller_friction: float = parameter(
+        0.026,
+        "-",
+        "calibrated",
+        "effective Coulomb coefficient of each roller; scale check: mu x the static "
+        f"roller normal forces vs the {FIG_2_4_FRICTION_N:g} N seat friction of Fig. 2.4",
+        range=(0.0, 0.3),
+        zero_ok=True,
+    )
+    structural_loss_factor: float = parameter(
+        0.02,
+        "-",
+        "estimate",
+        "loss factor of bolted/riveted metal structure (e.g. Ungar, 'Structural damping', "
+        "in Noise and Vibration Control Engineering, 1992)",
+        range=(0.01, 0.05),
+        zero_ok=True,
+    )
+    flexure_stiffness_n_m_per_rad: float = parameter(
+        16330.0,
+        "N m/rad",
+        "calibrated",
+        "seat-pan flexure: places the pan-bending mode (second rocking mode, 'higher in "
+        "6-11 Hz'); calibration case rocking entries",
+        range=(6e3, 3e4),
+    )
+    flexure_preload_nm: float | None = parameter(
+        None, "N m", "derived", "50th male static moment about the flexure (pan level)"
+    )
+    suspension_stiffness_n_per_m: float = same_as(SeatHardware, "suspension_stiffness_n_per_m")
+    spring_cap_mass_kg: float = parameter(
+        1.0, "kg", "estimate", "two caps + crossbeam", range=(0.6, 1.5)
+    )
+    handover_travel_m: float | None = parameter(
+        None,
+        "m",
+        "derived",
+        f"{CALIBRATION_SEAT_MASS_KG} kg x (1 + {HANDOVER_FLOOR_G}) g / K "
+        "(the handover floor input, docs/physics.md 1.2)",
+    )
+    flea_load_n: float = parameter(
+        VLEA_LOAD_FACTOR * G * CALIBRATION_SEAT_MASS_KG,
+        "N",
+        "derived",
+        f"{VLEA_LOAD_FACTOR} g x {CALIBRATION_SEAT_MASS_KG} kg (docs/physics.md 1.1, 3)",
+    )
+    cushion_stiffness_n_per_m: float = same_as(CrashCushion, "stiffness_n_per_m")
+    cushion_damping_n_s_per_m: float = same_as(CrashCushion, "damping_n_s_per_m")
+    foam_ref_compression_m: float = same_as(FoamCushion, "ref_compression_m")
+    foam_initial_stiffness_n_per_m: float = same_as(FoamCushion, "initial_stiffness_n_per_m")
+    foam_loss_factor: float = same_as(FoamCushion, "loss_factor")
+    damper_lag_s: float = parameter(
+        0.0075,
+        "s",
+        "published",
+        "MR device response time, the middle of the published range (dissertation 3.2, Eq. 3.3)",
+        range=(0.007, 0.008),
+        zero_ok=True,
+    )
+    timestep_s: float = parameter(
+        1e-4,
+        "s",
+        "numerical",
+        "at twice this step the stiff roller contacts sustain a numerical limit cycle at "
+        "rest; halving it changes Table 4.1 entries by < 1 point (tests/test_sh60.py)",
+    )
 
     def __post_init__(self) -> None:
-        for f in fields(self):
-            value = getattr(self, f.name)
-            if f.name == "provenance" or value is None:
-                continue
-            if f.name in (
-                "cg_offset_m",
-                "roller_clearance_m",
-                "occupant_height_m",
-                "roller_friction",
-                "structural_loss_factor",
-                "flea_pin_x_m",
-                "damper_lag_s",
-                "foam_initial_stiffness_n_per_m",
-            ):
-                ok = value >= 0
-            else:
-                ok = value > 0
-            if not ok:
-                raise ParameterError(f"seat parameter {f.name} must be positive, got {value}")
+        check_positive(self, "seat parameter")
+
+    @property
+    def provenance(self) -> dict[str, str]:
+        """``{name: "kind: source"}`` of every parameter (:data:`PARAMETERS`)."""
+        return {k: f"{v.kind}: {v.source}" for k, v in PARAMETERS.items()}
 
     @property
     def handover_travel(self) -> float:
@@ -184,156 +286,60 @@ class SeatParameters:
         )
 
 
-@dataclass(frozen=True)
-class ParameterInfo:
-    """Where a seat parameter comes from and the range it may take.
+ParameterInfo = Provenance
+"""The provenance of one parameter (kept under its former name)."""
 
-    ``provenance`` is one of ``published``, ``derived``, ``estimate``,
-    ``calibrated``, ``numerical``; ``range`` is (low, high) in the field's
-    units, or None (published/derived values have no independent range).
-    """
-
-    provenance: str
-    source: str
-    range: tuple[float, float] | None = None
+V_EPS_PROVENANCE = Provenance(
+    "m/s",
+    "calibrated",
+    "the Bingham tanh width of Eq. 4.3 (its home: seatmj.damper.V_EPS_M_PER_S): calibrated "
+    "on the SDOF skyhook seat (Fig. 4.7, 77 % at 4P), not on the multibody seat; it also "
+    "stands in for the damper's pre-yield compliance",
+)
 
 
-PARAMETERS: dict[str, ParameterInfo] = {
-    "cg_offset_m": ParameterInfo(
-        "calibrated",
-        "occupant CG forward of the column line: 4P and rocking entries of the calibration "
-        "case (experiments/calibrate_sh60.py); the search range is the pan's occupied "
-        "length (0.08 m pan root to ~0.26 m)",
-        (0.12, 0.26),
-    ),
-    "occupant_height_m": ParameterInfo(
-        "estimate", "dead-weight stack CG above the pan (plates 0.1-0.3 m tall)", (0.06, 0.15)
-    ),
-    "flea_pin_x_m": ParameterInfo(
-        "estimate",
-        "FLEA lower pin at the base of the stroking seat (dissertation 4.1): between the "
-        "column front face (0.025 m) and the pan root (0.08 m), drawing scale",
-        (0.04, 0.10),
-    ),
-    "flea_pin_drop_m": ParameterInfo(
-        "estimate",
-        "FLEA lower pin at pan level, 0.30-0.38 m below the carriage centre",
-        (0.30, 0.38),
-    ),
-    "flea_length_m": ParameterInfo(
-        "estimate",
-        "pin to pin: column top / spring cap (1.06 m) to the seat base (0.40 m)",
-        (0.55, 0.72),
-    ),
-    "crossbeam_stiffness_n_m_per_rad": ParameterInfo(
-        "estimate",
-        "caps + crossbeam in rotation under the FLEA-load moment; a 0.36 m aluminium tube "
-        "between the caps and their column guides, 5-100 kN m/rad (it enters as a vertical "
-        "stiffness k / x_pin^2 of 0.8-16 MN/m at the FLEA pin)",
-        (5e3, 1e5),
-    ),
-    "roller_clearance_m": ParameterInfo(
-        "estimate",
-        "the 'large clearances' of the roller-column fit (docs/physics.md 1); not "
-        "identifiable from the calibration case (issue 9)",
-        (0.5e-3, 3.0e-3),
-    ),
-    "roller_stiffness_n_per_m": ParameterInfo(
-        "derived",
-        "placed so the rigid-body pitch mode of the unmodified 50th-male seat is at the "
-        "published ~6 Hz (docs/physics.md 1), frictionless linearization "
-        "(seatmj.sh60.roller_stiffness_for_pitch_mode)",
-    ),
-    "roller_friction": ParameterInfo(
-        "calibrated",
-        "effective Coulomb coefficient of each roller; scale check: mu x the static "
-        "roller normal forces vs the 80 N seat friction of Fig. 2.4",
-        (0.0, 0.3),
-    ),
-    "structural_loss_factor": ParameterInfo(
-        "estimate",
-        "loss factor of bolted/riveted metal structure, typically 0.01-0.05 (e.g. Ungar, "
-        "'Structural damping', in Noise and Vibration Control Engineering, 1992)",
-        (0.01, 0.05),
-    ),
-    "flexure_stiffness_n_m_per_rad": ParameterInfo(
-        "calibrated",
-        "seat-pan flexure: places the pan-bending mode (second rocking mode, 'higher in "
-        "6-11 Hz'); calibration case rocking entries",
-        (6e3, 3e4),
-    ),
-    "flexure_preload_nm": ParameterInfo(
-        "derived", "50th male static moment about the flexure (pan level)"
-    ),
-    "suspension_stiffness_n_per_m": ParameterInfo("published", "70 N/mm (docs/physics.md 1)"),
-    "spring_cap_mass_kg": ParameterInfo("estimate", "two caps + crossbeam", (0.6, 1.5)),
-    "handover_travel_m": ParameterInfo(
-        "derived", "80.0 kg x 3 g / K (2 g handover, docs/physics.md 1)"
-    ),
-    "flea_load_n": ParameterInfo("derived", "14.5 g x 80.0 kg (docs/physics.md 1)"),
-    "cushion_stiffness_n_per_m": ParameterInfo(
-        "published", "Table 1.1 K2c: the crash cushion (crash only)"
-    ),
-    "cushion_damping_n_s_per_m": ParameterInfo(
-        "published", "Table 1.1 C2c: the crash cushion (crash only)"
-    ),
-    "foam_ref_compression_m": ParameterInfo(
-        "estimate", FOAM_SOURCES["ref_compression_m"], FOAM_RANGES["ref_compression_m"]
-    ),
-    "foam_initial_stiffness_n_per_m": ParameterInfo(
-        "estimate",
-        FOAM_SOURCES["initial_stiffness_n_per_m"],
-        FOAM_RANGES["initial_stiffness_n_per_m"],
-    ),
-    "foam_loss_factor": ParameterInfo(
-        "estimate", FOAM_SOURCES["loss_factor"], FOAM_RANGES["loss_factor"]
-    ),
-    "damper_lag_s": ParameterInfo(
-        "published", "MR device response time 7-8 ms (dissertation 3.2, Eq. 3.3)", (0.007, 0.008)
-    ),
-    "v_eps_m_per_s": ParameterInfo(
-        "calibrated",
-        "the Bingham tanh width of Eq. 4.3 (seatmj.damper.V_EPS_M_PER_S = 0.1 m/s): calibrated "
-        "on the SDOF skyhook seat (Fig. 4.7, 77 % at 4P), not on the multibody seat; it also "
-        "stands in for the damper's pre-yield compliance",
-    ),
-    "timestep_s": ParameterInfo(
-        "numerical",
-        "0.1 ms: at 0.2 ms the stiff roller contacts sustain a numerical limit cycle at rest; "
-        "halving it changes Table 4.1 entries by < 1 point (tests/test_sh60.py)",
-    ),
-}
+def _parameters() -> dict[str, Provenance]:
+    own = provenance_of(SeatParameters)
+    out = {k: v for k, v in own.items() if k != "timestep_s"}
+    out["v_eps_m_per_s"] = V_EPS_PROVENANCE
+    out["timestep_s"] = own["timestep_s"]
+    return out
 
-CALIBRATED_NAMES = tuple(k for k, v in PARAMETERS.items() if v.provenance == "calibrated")
 
-PROVENANCE = {k: f"{v.provenance}: {v.source}" for k, v in PARAMETERS.items()}
+PARAMETERS: Mapping[str, Provenance] = MappingProxyType(_parameters())
+"""``{name: Provenance}`` of every seat parameter (the fields of
+:class:`SeatParameters`, plus the damper's ``v_eps_m_per_s``), in table order."""
 
-CALIBRATED = SeatParameters(provenance=PROVENANCE)
+CALIBRATED_NAMES = tuple(k for k, v in PARAMETERS.items() if v.kind == "calibrated")
+
+PROVENANCE = {k: f"{v.kind}: {v.source}" for k, v in PARAMETERS.items()}
+
+CALIBRATED = SeatParameters()
 """The one frozen parameter set used for every condition."""
+
+
+def parameter_value(p: SeatParameters, name: str) -> float | None:
+    """The value of parameter ``name`` in ``p`` (derived ones resolved; ``v_eps_m_per_s``
+    is the damper's)."""
+    if name == "v_eps_m_per_s":
+        return V_EPS_M_PER_S
+    if name == "handover_travel_m":
+        return p.handover_travel
+    return getattr(p, name)
 
 
 def parameter_table(p: SeatParameters = CALIBRATED) -> dict[str, dict]:
     """``{name: {"value", "provenance", "range", "source"}}`` of a parameter set
     (the ``parameters`` block of ``table_4_1.json``)."""
-    from .damper import V_EPS_M_PER_S
-
-    out = {}
-    for name, info in PARAMETERS.items():
-        if name == "v_eps_m_per_s":
-            value = V_EPS_M_PER_S
-        elif name == "flexure_preload_nm" and p.flexure_preload_nm is None:
-            value = None
-        elif name == "handover_travel_m":
-            value = p.handover_travel
-        else:
-            value = getattr(p, name)
-        out[name] = {
-            "value": value,
-            "provenance": info.provenance,
+    return {
+        name: {
+            "value": parameter_value(p, name),
+            "provenance": info.kind,
             "range": list(info.range) if info.range is not None else None,
             "source": info.source,
         }
-    return out
+        for name, info in PARAMETERS.items()
+    }
 
 
 def _occupant_mass(occupant: str | None, mass_kg: float | None) -> float:
@@ -433,7 +439,8 @@ def apply_parameters(
     occ = spec.body("occupant")
     pan = spec.body("seat_pan")
     ref_mass = get_occupant(CALIBRATION_OCCUPANT).dead_weight_kg
-    base_inertia = np.array([1.2, 1.3, 1.1]) * occupant_mass / ref_mass
+    # the block's inertia is the file's (its home), scaled from the file's mass
+    base_inertia = np.array(occ.inertia) * occupant_mass / occ.mass
     occ.mass = occupant_mass
     occ.inertia = base_inertia
     occ.pos = [p.cg_offset_m - pan.pos[0], 0.0, p.occupant_height_m]
@@ -443,7 +450,10 @@ def apply_parameters(
     carried = SEAT_STROKING_MASS_KG + occupant_mass
     spec.joint("seat_x").stiffness[0] = carried * G / p.flea_length_m
     # rollers: mounting spring, structural loss, clearance, Coulomb friction mu N
-    x_roller = COLUMN_HALF_DEPTH_M + ROLLER_RADIUS_M + p.roller_clearance_m
+    # geometry is the file's: column half-depth and roller radius
+    column_half_depth = spec.geom("column_left").size[0]
+    roller_radius = spec.geom(_ROLLERS[0]).size[0]
+    x_roller = column_half_depth + roller_radius + p.roller_clearance_m
     for name in _ROLLERS:
         body = spec.body(name)
         body.pos = [x_roller if name.endswith("front") else -x_roller, body.pos[1], body.pos[2]]
@@ -463,7 +473,9 @@ def apply_parameters(
     if preload is None:
         preload = flexure_static_moment(p, ref_mass, pan)
     flex.springref = -preload / p.flexure_stiffness_n_m_per_rad
-    spec.joint("flea_stroke").frictionloss = p.flea_load_n
+    flea = spec.joint("flea_stroke")
+    flea.frictionloss = p.flea_load_n
+    flea.range = [-SH60_HARDWARE.available_stroke_m, flea.range[1]]
     if variant == "retrofit":
         susp = spec.joint("suspension_stroke")
         susp.stiffness[0] = p.suspension_stiffness_n_per_m
@@ -486,8 +498,8 @@ def apply_parameters(
         )
 
 
-PITCH_MODE_HZ = 6.0
-"""Rigid-body pitch mode of the unmodified seat, "about 6 Hz" (docs/physics.md 1)."""
+PITCH_MODE_HZ = SH60_HARDWARE.pitch_mode_hz
+"""Rigid-body pitch mode of the unmodified seat [Hz] (``seatmj.hardware``)."""
 
 
 def frictionless(p: SeatParameters) -> SeatParameters:
@@ -498,7 +510,6 @@ def frictionless(p: SeatParameters) -> SeatParameters:
 
 def seat_modes(p: SeatParameters, variant: str = "unmodified", occupant: str = "50m"):
     """Modes of the frictionless seat (see :func:`frictionless`), lowest first."""
-    from .modes import modal_analysis
 
     return modal_analysis(SH60Seat(variant, occupant, params=frictionless(p)).build(), 25.0)
 
@@ -516,7 +527,6 @@ def roller_stiffness_for_pitch_mode(
 ) -> float:
     """Roller mounting stiffness [N/m] that puts the unmodified 50th-male seat's
     rigid-body pitch mode at ``target_hz`` (frictionless linearization)."""
-    from scipy.optimize import brentq
 
     def gap(log_k: float) -> float:
         q = replace(p, roller_stiffness_n_per_m=float(np.exp(log_k)))
@@ -549,9 +559,6 @@ def static_equilibrium(
         data = mujoco.MjData(damped)
         mujoco.mj_step(damped, data, nstep=nstep)
         return data.qpos.copy()
-    from .models import Plant
-    from .simulation import Simulation
-
     plant = Plant("settle", damped, Path("."), ports, (), 1.0, 1.0, damped.qpos0.copy(), extra)
     sim = Simulation(plant)
     for _ in range(max(1, nstep // 5000)):
