@@ -6,11 +6,14 @@
   cushion and spine elements between the bodies are applied by the callback
   (seatmj.kernel._biodynamic_forces).  The equations carry no gravity and start
   from all z = 0 with every body at the sink rate: so does this model.
-  Masses: Table 1.1 (~90th percentile male); seatmj rescales M2-M5 by body mass.
+  Masses: copies of Table 1.1 (~90th percentile male) for standalone loading;
+  seatmj.crash.MreaSeat applies M2-M5 (rescaled by body mass) at build, and M1 is
+  the stroking seat (seatmj.hardware); tests/test_provenance.py holds the copies
+  equal to their homes.
 -->
 <mujoco model="mrea_seat">
   <compiler angle="radian" autolimits="true"/>
-  <!-- 20 us: MREA yield forces reach ~10 kN on the 11.5 kg seat; with the 0.01 m/s
+  <!-- 20 us: MREA yield forces reach ~10 kN on the light stroking seat; with the 0.01 m/s
        yield smoothing, F dt / (M w) stays below 0.2 (no chatter) -->
   <option timestep="2e-5" integrator="implicitfast" gravity="0 0 0"/>
 

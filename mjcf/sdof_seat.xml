@@ -4,21 +4,22 @@
   The effective occupied seat mass M rides the 70 N/mm suspension spring on a
   vertical slide; the MR damper acts in parallel.  The run simulates relative
   to the floor (floor frame, see seatmj.kernel), so the world here *is* the
-  floor.  seatmj sets the mass, spring and spring reference through MjSpec:
-  the values below are those of the 50th percentile male.
+  floor.  seatmj.models.SdofSeat sets the timestep, mass, spring and spring
+  reference through MjSpec; the copies below (the 50th percentile male) let the
+  file load standalone, and tests/test_provenance.py holds them equal to the
+  built model (their homes: mjcf/README.md, "Where each number lives").
 -->
 <mujoco model="sdof_seat">
   <compiler angle="radian" autolimits="true"/>
 
-  <!-- 0.1 ms: |T| error of the floor-frame method with implicitfast is first
-       order in dt, 0.26 % at 20 Hz (mujoco-notes.md, "Imposing the floor motion") -->
+  <!-- home: seatmj.models.SdofSeat.timestep_s (why this step: its provenance) -->
   <option timestep="1e-4" integrator="implicitfast"/>
 
   <default>
     <default class="suspension">
-      <!-- 70 N/mm for the seat (docs/physics.md 1, 4); springref = M g / K keeps
+      <!-- stiffness: seatmj.hardware (docs/physics.md 1.2); springref = M g / K keeps
            the static equilibrium at z = 0 -->
-      <joint type="slide" axis="0 0 1" stiffness="70000" springref="0.011233"/>
+      <joint type="slide" axis="0 0 1" stiffness="70000" springref="0.01123392"/>
     </default>
     <default class="visual">
       <geom contype="0" conaffinity="0" group="1"/>
@@ -35,8 +36,9 @@
     <site name="floor_imu" pos="0 0 0" size="0.01"/>
     <body name="seat" pos="0 0 0.3">
       <joint name="seat_z" class="suspension"/>
-      <!-- seat 11.5 kg + 71 % of 77.55 kg + 13.6 kg equipment = 80.16 kg -->
-      <geom name="seat_mass" class="visual" type="box" size="0.22 0.22 0.05" mass="80.16" rgba="0.2 0.3 0.5 1"/>
+      <!-- effective occupied seat mass M of the 50th male (Eq. 1.16):
+           seatmj.occupants.Occupant.effective_seat_mass_kg -->
+      <geom name="seat_mass" class="visual" type="box" size="0.22 0.22 0.05" mass="80.1605" rgba="0.2 0.3 0.5 1"/>
       <site name="seat_imu" pos="0 0 0.05" size="0.01"/>
     </body>
     <geom name="spring_damper" class="visual" type="cylinder" fromto="0 0 0 0 0 0.25" size="0.02" rgba="0.8 0.4 0.1 1"/>

@@ -11,18 +11,18 @@
     <light name="key_light" pos="0.8 -1.2 2.0" dir="-0.4 0.6 -1"/>
     <include file="sh60_columns.xml"/>
     <body name="spring_cap">
-      <!-- 70 N/mm for the seat, both columns (docs/physics.md 1).  Stop at
-           -33.7 mm: the 50th male's seat (80.0 kg) bottoms the caps at
-           M (g + 2 g) / K, a 2 g floor input (quasi-static) -->
+      <!-- stiffness: the seat's spring, both columns (seatmj.hardware).  The lower
+           limit is the handover stop, handover_travel_m: the 50th male's seat bottoms
+           the caps at the handover floor input (quasi-static) -->
       <joint name="suspension_stroke" type="slide" axis="0 0 1" stiffness="70000"
-             range="-0.03363 0.065" solreflimit="0.0004 1" solimplimit="0.99 0.999 0.0002"/>
+             range="-0.03363429 0.065" solreflimit="0.0004 1" solimplimit="0.99 0.999 0.0002"/>
       <!-- the FLEAs' upper pins sit on the caps 0.08 m forward of the spring axis:
            their load makes a pitch moment on the caps, which the crossbeam joining
-           them reacts (dissertation 4.1).  Rotational stiffness of caps + crossbeam
-           20 kN m/rad (estimate, range 5-100 kN m/rad) -->
+           them reacts (dissertation 4.1).  stiffness: crossbeam_stiffness_n_m_per_rad;
+           damping: the structural loss factor's -->
       <joint name="crossbeam_pitch" type="hinge" axis="0 1 0" pos="0 0 1.06" stiffness="20000"
-             damping="7.490"/>
-      <!-- caps + crossbeam: 1.0 kg (estimate) -->
+             damping="7.489644"/>
+      <!-- caps + crossbeam: spring_cap_mass_kg -->
       <inertial pos="0 0 1.06" mass="1.0" diaginertia="0.012 0.001 0.012"/>
       <geom name="crossbeam" class="visual" type="box" size="0.03 0.21 0.012" pos="0 0 1.08" rgba="0.8 0.45 0.1 1"/>
       <geom name="spring_cap_left" class="visual" type="cylinder" size="0.035 0.01" pos="0 0.18 1.06" rgba="0.8 0.45 0.1 1"/>

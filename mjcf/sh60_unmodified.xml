@@ -1,7 +1,7 @@
 <!--
   Unmodified (unarmored) SH-60 Seahawk crew seat on the shaker: the stroking
-  seat is joined to the fixed columns by the FLEAs (rigid below 14.5 g of the
-  50th male's effective seat mass, stroking at constant force above it).
+  seat is joined to the fixed columns by the FLEAs (rigid below their stroking
+  load, flea_load_n, stroking at constant force above it).
 -->
 <mujoco model="sh60_unmodified">
   <include file="sh60_defaults.xml"/>

@@ -33,6 +33,7 @@ from pathlib import Path
 
 from . import __version__
 from .errors import SeatmjError
+from .hardware import AVAILABLE_STROKE_M
 from .units import G
 
 DEFAULT_SEAT = "retrofit"
@@ -609,7 +610,9 @@ def _add_crash(sub) -> None:
         help="SAE J211 filter class for --pulse-file (default 60; 'none': unfiltered)",
     )
     p.add_argument("--tau-ms", type=finite, default=0.0, help="lag on the desired force [ms]")
-    p.add_argument("--stroke-m", type=finite, default=0.292, help="available stroke [m]")
+    p.add_argument(
+        "--stroke-m", type=finite, default=AVAILABLE_STROKE_M, help="available stroke [m]"
+    )
     p.add_argument("--cla-z", type=finite, default=None, help="CLA gain Z [1/m] (default: tuned)")
     _add_fault_args(p)
     add_output_args(p, "drop")

@@ -15,12 +15,22 @@ import mujoco
 import numpy as np
 
 from .errors import ModelFileError, ParameterError
+from .hardware import SUSPENSION_STIFFNESS_N_PER_M, SeatHardware
 from .kernel import KernelPorts, userdata_size
 from .occupants import get_occupant
-from .units import N_PER_MM, G
+from .parameters import parameter, same_as
+from .units import G
 
-SUSPENSION_STIFFNESS_N_PER_M = 70.0 * N_PER_MM
-"""Seat suspension spring, both columns together [N/m] (docs/physics.md 1)."""
+__all__ = [
+    "SUSPENSION_STIFFNESS_N_PER_M",
+    "Channel",
+    "Plant",
+    "SdofSeat",
+    "compile_spec",
+    "load_spec",
+    "mjcf_dir",
+    "model_file",
+]
 
 
 def mjcf_dir() -> Path:
@@ -103,8 +113,15 @@ class SdofSeat:
     """
 
     mass_kg: float
-    stiffness_n_per_m: float = SUSPENSION_STIFFNESS_N_PER_M
-    timestep_s: float = 1e-4
+    stiffness_n_per_m: float = same_as(SeatHardware, "suspension_stiffness_n_per_m")
+    timestep_s: float = parameter(
+        1e-4,
+        "s",
+        "numerical",
+        "the floor-frame method's |T| error with implicitfast is first order in dt; at "
+        "this step the SDOF |T| is within 1 % of the analytic one up to 20 Hz "
+        "(tests/test_sdof_linear.py)",
+    )
 
     def __post_init__(self) -> None:
         if not self.mass_kg > 0:

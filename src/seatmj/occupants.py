@@ -117,9 +117,9 @@ class FoamCushion:
         "-",
         "estimate",
         (
-            "flexible polyurethane seat foam, loss factor 0.15-0.4 (damping ratio "
-            "0.08-0.2) measured on foam seat cushions (Griffin 1990; Gibson & Ashby 1997 "
-            "for the viscoelastic loss of PU foams)"
+            "flexible polyurethane seat foam: the range is the loss factor measured on "
+            "foam seat cushions (damping ratio half of it; Griffin 1990; Gibson & Ashby "
+            "1997 for the viscoelastic loss of PU foams)"
         ),
         range=(0.15, 0.4),
     )

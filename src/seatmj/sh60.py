@@ -130,7 +130,7 @@ class SeatParameters:
         "calibrated",
         "occupant CG forward of the column line: 4P and rocking entries of the calibration "
         "case (experiments/calibrate_sh60.py); the search range is the pan's occupied "
-        "length (pan root to ~0.26 m)",
+        "length",
         range=(0.12, 0.26),
         zero_ok=True,
     )

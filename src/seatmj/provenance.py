@@ -1,0 +1,295 @@
+"""The provenance tables, generated from the parameter sets, and where each MJCF value lives.
+
+The tables in ``mjcf/README.md`` between ``<!-- BEGIN seatmj.provenance: NAME -->``
+and ``<!-- END seatmj.provenance: NAME -->`` are rendered here from the
+parameter dataclasses' field metadata (:mod:`seatmj.parameters`)::
+
+    python -m seatmj.provenance --write    # rewrite the marked blocks
+    python -m seatmj.provenance --check    # exit 1 if a committed block is stale
+
+:data:`MJCF_VALUES` says, for each number an MJCF file holds that Python also
+knows, where its one home is: *applied* values live in Python and are written
+into the model through ``MjSpec`` at build (the file keeps a copy so it loads
+standalone in the viewer; ``tests/test_provenance.py`` holds the copy equal to
+the built model's); *read* values live in the file and Python reads them from
+the model.
+"""
+
+from __future__ import annotations
+
+import argparse
+import re
+import sys
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from .hardware import HARDWARE_PARAMETERS, SH60_HARDWARE
+from .io import atomic_write
+from .models import mjcf_dir
+from .parameters import Provenance
+from .sh60 import CALIBRATED, PARAMETERS, parameter_value
+
+README = "README.md"
+"""The models' README in :func:`seatmj.models.mjcf_dir`, holding the generated blocks."""
+
+
+def _fmt(value) -> str:
+    if value is None:
+        return "(at build)"
+    return f"{value:.6g}"
+
+
+def _range(info: Provenance) -> str:
+    return "-" if info.range is None else f"{info.range[0]:.6g} - {info.range[1]:.6g}"
+
+
+def render_table(rows: Mapping[str, Provenance], value: Callable[[str], object]) -> str:
+    """A markdown table ``parameter | value | unit | kind | range | source``."""
+    lines = [
+        "| parameter | value | unit | kind | range | source |",
+        "|---|---|---|---|---|---|",
+    ]
+    for name, info in rows.items():
+        source = info.source.replace("|", "\\|")
+        lines.append(
+            f"| `{name}` | {_fmt(value(name))} | {info.unit} | {info.kind} | "
+            f"{_range(info)} | {source} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+# --- where each MJCF value lives ---------------------------------------------------
+
+
+def _joint(attr: str, name: str, index: int | None = None):
+    def get(m: mujoco.MjModel) -> np.ndarray:
+        j = m.joint(name)
+        table = {
+            "stiffness": lambda: m.jnt_stiffness[j.id],
+            "damping": lambda: m.dof_damping[j.dofadr[0]],
+            "frictionloss": lambda: m.dof_frictionloss[j.dofadr[0]],
+            "springref": lambda: m.qpos_spring[j.qposadr[0]],
+            "range": lambda: m.jnt_range[j.id],
+            "pos": lambda: m.jnt_pos[j.id],
+        }
+        value = np.atleast_1d(table[attr]())
+        return value if index is None else value[index : index + 1]
+
+    return get
+
+
+def _body(attr: str, name: str):
+    def get(m: mujoco.MjModel) -> np.ndarray:
+        b = m.body(name)
+        return np.atleast_1d({"mass": b.mass, "pos": b.pos, "inertia": b.inertia}[attr])
+
+    return get
+
+
+def _geom(attr: str, name: str, index: int = 0):
+    def get(m: mujoco.MjModel) -> np.ndarray:
+        return np.atleast_1d({"friction": m.geom(name).friction, "size": m.geom(name).size}[attr])[
+            index : index + 1
+        ]
+
+    return get
+
+
+def _timestep(m: mujoco.MjModel) -> np.ndarray:
+    return np.atleast_1d(m.opt.timestep)
+
+
+@dataclass(frozen=True)
+class MjcfValue:
+    """A number an MJCF file holds, and its one home.
+
+    Attributes:
+        file: the MJCF file that writes it.
+        element: the element and attribute, in words.
+        home: where the number lives (a Python name, or the file itself).
+        applied: True: Python applies it through ``MjSpec`` at build (the file's
+            copy is for standalone loading and is tested equal); False: the file is
+            the home and Python reads the compiled model.
+        seat: the seat whose built model holds it (``sdof``, ``unmodified``,
+            ``retrofit``; the 50th male, no cushion), for the test.
+        get: reads the value from a compiled model (applied values).
+        rtol: relative tolerance of the file's copy (its printed digits).
+    """
+
+    file: str
+    element: str
+    home: str
+    applied: bool
+    seat: str = "retrofit"
+    get: Callable[[mujoco.MjModel], np.ndarray] | None = None
+    rtol: float = 1e-6
+
+
+_SP = "seatmj.sh60.SeatParameters."
+_HW = "seatmj.hardware.SeatHardware."
+_ROLLER = "roller_left_upper_front"
+
+MJCF_VALUES: tuple[MjcfValue, ...] = (
+    # the SDOF seat (Eq. 1.16): seatmj.models.SdofSeat applies its values
+    MjcfValue("sdof_seat.xml", "option timestep", "seatmj.models.SdofSeat.timestep_s", True,
+              "sdof", _timestep),
+    MjcfValue("sdof_seat.xml", "class suspension: joint stiffness",
+              _HW + "suspension_stiffness_n_per_m", True, "sdof",
+              _joint("stiffness", "seat_z")),
+    MjcfValue("sdof_seat.xml", "geom seat_mass mass (50th male)",
+              "seatmj.occupants.Occupant.effective_seat_mass_kg", True, "sdof",
+              _body("mass", "seat")),
+    MjcfValue("sdof_seat.xml", "class suspension: joint springref (M g / K)",
+              "seatmj.models.SdofSeat.build (derived)", True, "sdof",
+              _joint("springref", "seat_z")),
+    # the SH-60 seat: seatmj.sh60.apply_parameters applies its values
+    MjcfValue("sh60_defaults.xml", "option timestep", _SP + "timestep_s", True, "unmodified",
+              _timestep),
+    MjcfValue("sh60_defaults.xml", "class roller: joint stiffness",
+              _SP + "roller_stiffness_n_per_m", True, "unmodified",
+              _joint("stiffness", _ROLLER)),
+    MjcfValue("sh60_defaults.xml", "class roller: joint damping (eta k / (2 pi f))",
+              _SP + "structural_loss_factor", True, "unmodified", _joint("damping", _ROLLER)),
+    MjcfValue("sh60_defaults.xml", "class roller: geom friction",
+              _SP + "roller_friction", True, "unmodified", _geom("friction", _ROLLER)),
+    MjcfValue("sh60_defaults.xml", "class flea: joint frictionloss",
+              _SP + "flea_load_n", True, "unmodified", _joint("frictionloss", "flea_stroke"),
+              rtol=1e-4),
+    MjcfValue("sh60_defaults.xml", "class flea: joint range (lower: the stroke)",
+              _HW + "available_stroke_m", True, "unmodified",
+              _joint("range", "flea_stroke", 0)),
+    MjcfValue("sh60_seat.xml", "joint seat_x stiffness (W / L, 50th male)",
+              _SP + "flea_length_m", True, "unmodified", _joint("stiffness", "seat_x")),
+    MjcfValue("sh60_seat.xml", "joint seat_pitch pos (the FLEA's lower pin)",
+              _SP + "flea_pin_x_m, flea_pin_drop_m", True, "unmodified",
+              _joint("pos", "seat_pitch")),
+    MjcfValue("sh60_seat.xml", "roller bodies pos x (column + roller + clearance)",
+              _SP + "roller_clearance_m", True, "unmodified",
+              _body("pos", "roller_right_lower_rear")),
+    MjcfValue("sh60_seat.xml", "joint pan_flexure stiffness",
+              _SP + "flexure_stiffness_n_m_per_rad", True, "unmodified",
+              _joint("stiffness", "pan_flexure")),
+    MjcfValue("sh60_seat.xml", "joint pan_flexure damping",
+              _SP + "structural_loss_factor", True, "unmodified",
+              _joint("damping", "pan_flexure")),
+    MjcfValue("sh60_seat.xml", "joint pan_flexure springref (level pan, 50th male)",
+              _SP + "flexure_preload_nm", True, "unmodified",
+              _joint("springref", "pan_flexure")),
+    MjcfValue("sh60_seat.xml", "body occupant mass (50th male dead weight)",
+              "seatmj.occupants.OCCUPANTS['50m'].dead_weight_kg", True, "unmodified",
+              _body("mass", "occupant")),
+    MjcfValue("sh60_seat.xml", "body occupant pos (CG offset, height)",
+              _SP + "cg_offset_m, occupant_height_m", True, "unmodified",
+              _body("pos", "occupant")),
+    MjcfValue("sh60_retrofit.xml", "joint suspension_stroke stiffness",
+              _HW + "suspension_stiffness_n_per_m", True, "retrofit",
+              _joint("stiffness", "suspension_stroke")),
+    MjcfValue("sh60_retrofit.xml", "joint suspension_stroke range (lower: the handover stop)",
+              _SP + "handover_travel_m", True, "retrofit",
+              _joint("range", "suspension_stroke", 0)),
+    MjcfValue("sh60_retrofit.xml", "joint crossbeam_pitch stiffness",
+              _SP + "crossbeam_stiffness_n_m_per_rad", True, "retrofit",
+              _joint("stiffness", "crossbeam_pitch")),
+    MjcfValue("sh60_retrofit.xml", "joint crossbeam_pitch damping",
+              _SP + "structural_loss_factor", True, "retrofit",
+              _joint("damping", "crossbeam_pitch")),
+    MjcfValue("sh60_retrofit.xml", "body spring_cap mass", _SP + "spring_cap_mass_kg", True,
+              "retrofit", _body("mass", "spring_cap")),
+    # the file is the home: Python reads these from the model
+    MjcfValue("sh60_columns.xml", "geom column_left size x (column half-depth)",
+              "the file (read by seatmj.sh60.apply_parameters)", False),
+    MjcfValue("sh60_defaults.xml", "class roller: geom size (roller radius)",
+              "the file (read by seatmj.sh60.apply_parameters)", False),
+    MjcfValue("sh60_seat.xml", "body occupant diaginertia (the 50th male's block)",
+              "the file (scaled with the occupant's mass by seatmj.sh60.apply_parameters)",
+              False),
+    MjcfValue("sh60_seat.xml", "seat_frame, roller and seat_pan masses (their sum: "
+              "seatmj.hardware.SEAT_STROKING_MASS_KG, tested)",
+              "the file (pan mass and CoM read by seatmj.sh60.flexure_static_moment)", False),
+    MjcfValue("sh60_seat.xml", "body and site positions, shapes, sensor sites", "the file",
+              False),
+)  # fmt: skip
+"""Every MJCF number Python also knows, with its one home."""
+
+
+def render_mjcf_values() -> str:
+    """A markdown table ``file | element | home | how`` of :data:`MJCF_VALUES`."""
+    lines = ["| file | element | home | how |", "|---|---|---|---|"]
+    for v in MJCF_VALUES:
+        if v.applied:
+            lines.append(f"| `{v.file}` | {v.element} | `{v.home}` | applied at build |")
+        else:
+            lines.append(f"| `{v.file}` | {v.element} | {v.home} | read from the model |")
+    return "\n".join(lines) + "\n"
+
+
+def blocks() -> dict[str, str]:
+    """The generated blocks of ``mjcf/README.md``, by name."""
+    return {
+        "sh60-parameters": render_table(PARAMETERS, lambda name: parameter_value(CALIBRATED, name)),
+        "hardware": render_table(HARDWARE_PARAMETERS, lambda name: getattr(SH60_HARDWARE, name)),
+        "mjcf-values": render_mjcf_values(),
+    }
+
+
+_BLOCK = re.compile(
+    r"(<!-- BEGIN seatmj\.provenance: (?P<name>[\w-]+)[^>]*-->\n)(?P<body>.*?)"
+    r"(<!-- END seatmj\.provenance: (?P=name) -->)",
+    re.DOTALL,
+)
+
+
+def regenerate(text: str, generated: Mapping[str, str]) -> str:
+    """``text`` with each marked block's body replaced by its generated table.
+
+    Raises ValueError for a marked block with no generator, or a generated block
+    with no marker in ``text``.
+    """
+    seen = set()
+
+    def sub(match: re.Match) -> str:
+        name = match["name"]
+        if name not in generated:
+            raise ValueError(f"no generated table named {name!r}")
+        seen.add(name)
+        return match.group(1) + generated[name] + match.group(4)
+
+    out = _BLOCK.sub(sub, text)
+    missing = set(generated) - seen
+    if missing:
+        raise ValueError(f"no marked block for {', '.join(sorted(missing))}")
+    return out
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(
+        prog="python -m seatmj.provenance", description="Generate the provenance tables."
+    )
+    group = parser.add_mutually_exclusive_group(required=True)
+    group.add_argument("--write", action="store_true", help="rewrite the marked blocks")
+    group.add_argument("--check", action="store_true", help="exit 1 if a block is stale")
+    args = parser.parse_args(argv)
+    path = Path(mjcf_dir()) / README
+    text = path.read_text(encoding="utf-8")
+    try:
+        new = regenerate(text, blocks())
+    except ValueError as exc:
+        print(f"error: {path}: {exc}", file=sys.stderr)
+        return 2
+    if args.check:
+        if new != text:
+            print(f"{path}: generated tables are stale; run python -m seatmj.provenance --write")
+            return 1
+        return 0
+    if new != text:
+        atomic_write(path, lambda tmp: tmp.write_text(new, encoding="utf-8"))
+        print(f"rewrote {path}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
