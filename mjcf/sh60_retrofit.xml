@@ -16,7 +16,7 @@
            the caps at the handover floor input (quasi-static) -->
       <joint name="suspension_stroke" type="slide" axis="0 0 1" stiffness="70000"
              range="-0.03363429 0.065" solreflimit="0.0004 1" solimplimit="0.99 0.999 0.0002"/>
-      <!-- the FLEAs' upper pins sit on the caps 0.08 m forward of the spring axis:
+      <!-- the FLEAs' upper pins sit on the caps forward of the spring axis (flea_pin_x_m):
            their load makes a pitch moment on the caps, which the crossbeam joining
            them reacts (dissertation 4.1).  stiffness: crossbeam_stiffness_n_m_per_rad;
            damping: the structural loss factor's -->

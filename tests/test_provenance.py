@@ -109,13 +109,15 @@ def test_parameters_view_keeps_its_shape():
 
 
 def _raw(seat: str):
-    name = "sdof_seat.xml" if seat == "sdof" else f"sh60_{seat}.xml"
+    name = {"sdof": "sdof_seat.xml", "mrea": "mrea_seat.xml"}.get(seat, f"sh60_{seat}.xml")
     return load_spec(model_file(name)).compile()
 
 
 def _built(seat: str):
     if seat == "sdof":
         return SdofSeat.for_occupant("50m").build().model
+    if seat == "mrea":
+        return crash.MreaSeat().build().model
     return sh60.SH60Seat(seat).build().model
 
 

@@ -115,7 +115,7 @@ class MjcfValue:
             copy is for standalone loading and is tested equal); False: the file is
             the home and Python reads the compiled model.
         seat: the seat whose built model holds it (``sdof``, ``unmodified``,
-            ``retrofit``; the 50th male, no cushion), for the test.
+            ``retrofit``, ``mrea``; the 50th male, no cushion), for the test.
         get: reads the value from a compiled model (applied values).
         rtol: relative tolerance of the file's copy (its printed digits).
     """
@@ -212,6 +212,15 @@ MJCF_VALUES: tuple[MjcfValue, ...] = (
               "the file (pan mass and CoM read by seatmj.sh60.flexure_static_moment)", False),
     MjcfValue("sh60_seat.xml", "body and site positions, shapes, sensor sites", "the file",
               False),
+    # the MREA crash seat: seatmj.crash.MreaSeat applies its values
+    MjcfValue("mrea_seat.xml", "option timestep", "seatmj.crash.MreaSeat.timestep_s", True,
+              "mrea", _timestep),
+    MjcfValue("mrea_seat.xml", "bodies pelvis, upper_torso, viscera, head mass (Table 1.1)",
+              "seatmj.crash.BiodynamicOccupant.masses (applied at build; the file's copy "
+              "tested equal at Table 1.1's body mass)", False),
+    MjcfValue("mrea_seat.xml", "body seat mass (M1, the stroking seat)",
+              "seatmj.hardware.SeatHardware.stroking_mass_kg (crash.MreaSeat reads the file's "
+              "with the biodynamic occupant; tested equal)", False),
 )  # fmt: skip
 """Every MJCF number Python also knows, with its one home."""
 

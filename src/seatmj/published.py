@@ -40,7 +40,7 @@ TABLE_4_1_CALIBRATION = {
 
 # --- Crash (Chapter 3, docs/physics.md 7) ---
 VLEA_PEAK_LUMBAR_N = {"95m": 7570.0, "50m": 6405.0, "5f": 4137.0}
-"""VLEA, no lag, severe pulse, 292 mm: peak lumbar loads."""
+"""VLEA, no lag, severe pulse, the full available stroke: peak lumbar loads."""
 LUMBAR_LIMIT_N = {"95m": 11271.0, "50m": 7161.0, "5f": 5698.0}
 CONSTANT_YIELD_95M_SEVERE = {"stroke_m": 0.290, "peak_force_n": 13.3e3, "peak_lumbar_n": 6.7e3}
 VPEA_STROKE_SAVING_M = 0.025
