@@ -1,8 +1,9 @@
 """Occupant presets (docs/physics.md section 6) and effective seat masses.
 
 The SDOF seat carries the *effective occupied seat mass* (dissertation 1.16):
-the stroking seat, 71 % of the occupant's body mass (the rest is carried by
-the floor through the legs) and the body-worn equipment.
+the stroking seat, the fraction :data:`BODY_FRACTION_ON_SEAT` of the occupant's
+body mass (the rest is carried by the floor through the legs) and the body-worn
+equipment :data:`EQUIPMENT_KG`.
 """
 
 from __future__ import annotations
@@ -164,7 +165,7 @@ class Occupant:
         name: preset key (``5f``, ``50m``, ``95m``) or ``custom``.
         body_mass_kg: whole-body mass [kg].
         dead_weight_kg: mass placed on the seat on the test stand [kg]:
-            71 % of body mass plus equipment (docs/physics.md 6).
+            the seated share of body mass plus equipment (docs/physics.md 6).
     """
 
     name: str
@@ -180,7 +181,8 @@ class Occupant:
 
     @property
     def effective_seat_mass_kg(self) -> float:
-        """SDOF effective occupied seat mass M [kg]: seat + 71 % body + equipment."""
+        """SDOF effective occupied seat mass M [kg]: seat + seated share of the body
+        + equipment."""
         return SEAT_STROKING_MASS_KG + BODY_FRACTION_ON_SEAT * self.body_mass_kg + EQUIPMENT_KG
 
 

@@ -30,6 +30,7 @@ import numpy as np
 from .hardware import HARDWARE_PARAMETERS, SH60_HARDWARE
 from .io import atomic_write
 from .models import mjcf_dir
+from .occupants import BODY_FRACTION_ON_SEAT, EQUIPMENT_KG, OCCUPANTS
 from .parameters import Provenance
 from .sh60 import CALIBRATED, PARAMETERS, parameter_value
 
@@ -236,11 +237,32 @@ def render_mjcf_values() -> str:
     return "\n".join(lines) + "\n"
 
 
+def render_occupants() -> str:
+    """A markdown table of the occupant presets (``seatmj.occupants``)."""
+    lines = [
+        "| preset | body mass [kg] | test-stand dead weight [kg] | SDOF effective seat mass [kg] |",
+        "|---|---|---|---|",
+    ]
+    for name, occ in OCCUPANTS.items():
+        lines.append(
+            f"| `{name}` | {occ.body_mass_kg:.6g} | {occ.dead_weight_kg:.6g} | "
+            f"{occ.effective_seat_mass_kg:.6g} |"
+        )
+    lines.append("")
+    lines.append(
+        "Published (docs/physics.md 6); the effective seat mass (Eq. 1.16) is the "
+        f"stroking seat + {BODY_FRACTION_ON_SEAT:g} of the body mass + {EQUIPMENT_KG:g} kg "
+        "of equipment (docs/physics.md 4)."
+    )
+    return "\n".join(lines) + "\n"
+
+
 def blocks() -> dict[str, str]:
     """The generated blocks of ``mjcf/README.md``, by name."""
     return {
         "sh60-parameters": render_table(PARAMETERS, lambda name: parameter_value(CALIBRATED, name)),
         "hardware": render_table(HARDWARE_PARAMETERS, lambda name: getattr(SH60_HARDWARE, name)),
+        "occupants": render_occupants(),
         "mjcf-values": render_mjcf_values(),
     }
 

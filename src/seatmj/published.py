@@ -6,9 +6,11 @@ are reductions ``1 - T / T_reference``.
 
 ROTOR_1P_HZ = 4.3
 """SH-60 main rotor 1P [Hz] (docs/physics.md 4)."""
-ROTOR_4P_HZ = 17.2
-"""Four blades: 4P [Hz]."""
-ROTOR_8P_HZ = 34.4
+ROTOR_BLADES = 4
+"""Main rotor blades: the blade-passage harmonic is 4P (docs/physics.md 4)."""
+ROTOR_4P_HZ = ROTOR_BLADES * ROTOR_1P_HZ
+"""4P [Hz]."""
+ROTOR_8P_HZ = 2 * ROTOR_4P_HZ
 """8P [Hz]."""
 
 # --- SDOF design (Chapter 2, docs/physics.md 4) ---

@@ -14,8 +14,12 @@ caps + crossbeam reacting its moment; dissipation: Coulomb friction at each
 roller proportional to its normal force (MuJoCo contact friction), the
 dampers' seal friction, a structural loss factor; no dashpots.
 
-The MJCF files in ``mjcf/`` carry the same values (``tests/test_sh60.py``
-checks that they agree); parameters are applied to them through ``MjSpec``.
+Each parameter is written once, as a field of :class:`SeatParameters` with its
+provenance in the field's metadata (:mod:`seatmj.parameters`); the seat's
+published data live in :mod:`seatmj.hardware`.  They are applied to the MJCF
+files through ``MjSpec`` at build; the files keep copies for standalone
+loading, held equal by ``tests/test_provenance.py`` (each MJCF number's home:
+``seatmj.provenance.MJCF_VALUES``, tabled in ``mjcf/README.md``).
 """
 
 from __future__ import annotations
