@@ -124,7 +124,8 @@ def main() -> None:
             f"\nretrofit skyhook sweep, 12 points: run {run_s:.2f} s, recording {rec_s:.2f} s "
             f"-> overhead {100 * rec_s / run_s:.1f} %"
         )
-        from seatmj.crash import CrashJob, run_crash_job, write_crash
+        from seatmj.crash import CrashJob, run_crash_job
+        from seatmj.io import write_crash
 
         record_crash(r, plant, r.trace, Path(tmp) / "warm.rrd")  # first call imports rerun
         crash_runs, crash_cmds, crash_recs = [], [], []

@@ -88,7 +88,7 @@ def main() -> int:
         )
         t_ref.append(time.perf_counter() - t0)
         s = results[(occupant, pulse_name, lag)]
-        rows.append((CASES[k], stroke, s["stroke_used_m"], lumbar, s["peak_lumbar_load_n"]))
+        rows.append((CASES[k], stroke, s.stroke_used_m, lumbar, s.peak_lumbar_load_n))
     wall_b, _ = seatmj_study()
     t0 = time.perf_counter()
     run_crash_job(CrashJob(seat="mrea", control="stroke-target", occupant="95m", pulse="severe"))

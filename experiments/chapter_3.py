@@ -42,6 +42,7 @@ from seatmj.crash import (
 )
 from seatmj.damper import MREA
 from seatmj.io import prepare_output_dir, save_figure, write_json
+from seatmj.plotting import plot_drops, plot_load_stroke
 from seatmj.progress import Progress
 
 OCCUPANTS = ("5f", "50m", "95m")
@@ -80,7 +81,7 @@ def published_note(case, results) -> tuple[str, str]:
         if occupant != "95m":
             return "", ""
         c = published.CONSTANT_YIELD_95M_SEVERE
-        peak = s["peak_damper_force_n"]
+        peak = s.peak_damper_force_n
         return (
             f"{1e3 * c['stroke_m']:.0f} mm, {1e-3 * c['peak_force_n']:.1f} kN peak, "
             f"lumbar {c['peak_lumbar_n']:.0f} N",
@@ -93,7 +94,7 @@ def published_note(case, results) -> tuple[str, str]:
         return "", ""
     if law == "vpea":
         vlea = results[("vlea", occupant, pulse, tau)].summary
-        less = 1e3 * (vlea["stroke_used_m"] - s["stroke_used_m"])
+        less = 1e3 * (vlea.stroke_used_m - s.stroke_used_m)
         if tau == 0:
             saving = 1e3 * published.VPEA_STROKE_SAVING_M
             return f"~{saving:.0f} mm less stroke than VLEA", f"{less:.0f} mm less"
@@ -102,9 +103,9 @@ def published_note(case, results) -> tuple[str, str]:
         if pulse not in ("severe", "medium", "minor"):
             return "", ""
         risk = "~20 % risk (14.5 g)" if pulse == "severe" else "~0 % risk"
-        return f"full stroke, {risk}", f"{100 * s['injury_risk']:.0f} % risk"
+        return f"full stroke, {risk}", f"{100 * s.injury_risk:.0f} % risk"
     if law == "stroke-target":
-        return "(described, never built)", f"{100 * s['injury_risk']:.0f} % risk"
+        return "(described, never built)", f"{100 * s.injury_risk:.0f} % risk"
     return "", ""
 
 
@@ -167,10 +168,10 @@ def cushion_sensitivity() -> dict[str, dict]:
                     out[key] = {
                         "cushion_n_per_m": ks * CUSHION_N_PER_M,
                         "cushion_n_s_per_m": c,
-                        "peak_lumbar_load_n": r["peak_lumbar_load_n"],
-                        "peak_load_factor_g": r["peak_load_factor_g"],
-                        "stroke_used_m": r["stroke_used_m"],
-                        "dri": r["dri"],
+                        "peak_lumbar_load_n": r.peak_lumbar_load_n,
+                        "peak_load_factor_g": r.peak_load_factor_g,
+                        "stroke_used_m": r.stroke_used_m,
+                        "dri": r.dri,
                     }
     return out
 
@@ -245,8 +246,8 @@ def main() -> int:
         pub, ours = published_note(case, results)
         notes[key(case)] = {"published": pub, "seatmj": ours}
         print(
-            f"{key(case):34s} {1e3 * s['stroke_used_m']:9.1f} {s['bottomed_out']!s:>6s} "
-            f"{_g(s['peak_load_factor_g'])} {s['peak_lumbar_load_n']:9.0f}  {pub}"
+            f"{key(case):34s} {1e3 * s.stroke_used_m:9.1f} {s.bottomed_out!s:>6s} "
+            f"{_g(s.peak_load_factor_g)} {s.peak_lumbar_load_n:9.0f}  {pub}"
             + (f"  [seatmj: {ours}]" if ours else "")
         )
     print(f"\n{len(results)} drops in {elapsed:.1f} s (2 threads)")
@@ -254,22 +255,13 @@ def main() -> int:
     # figures: time responses and load-stroke profiles of the severe-pulse laws
     for law in ("vlea", "vpea", "cla", "stroke-target", "constant-yield"):
         fig, axes = plt.subplots(1, 2, figsize=(11, 4))
-        for case, res in results.items():
-            if case[0] != law or (case[2] not in ("severe",) and law != "cla"):
-                continue
-            s = res.series
-            label = key(case)
-            axes[0].plot(1e3 * s["time_s"], 1e-3 * s["lumbar_load_n"], label=label)
-            axes[1].plot(
-                1e3 * s["stroke_m"], 1e-3 * (s["damper_force_n"] + s["stop_force_n"]), label=label
-            )
-        axes[0].set_xlabel("time [ms]")
-        axes[0].set_ylabel("lumbar load [kN]")
-        axes[1].set_xlabel("stroke [mm]")
-        axes[1].set_ylabel("stroking force [kN]")
-        for ax in axes:
-            ax.grid(alpha=0.3)
-            ax.legend(fontsize="x-small")
+        drops = {
+            key(case): res
+            for case, res in results.items()
+            if case[0] == law and (case[2] in ("severe",) or law == "cla")
+        }
+        plot_drops(drops, "lumbar_load_n", axes[0], 1e-3, "lumbar load [kN]", None, "x-small")
+        plot_load_stroke(drops, axes[1], "x-small")
         fig.suptitle(f"MREA seat, {law}")
         save_figure(fig, out / f"{law}.png")
         plt.close(fig)
@@ -283,12 +275,12 @@ def main() -> int:
         for occupant in OCCUPANTS:
             for pulse in CERT_PULSES:
                 s = results[(law, occupant, pulse, 0)].summary
-                far = "pass" if s["far_lumbar_pass"] else "fail"
+                far = "pass" if s.far_lumbar_pass else "fail"
                 print(
-                    f"{law:15s} {occupant + ' ' + pulse:20s} {1e3 * s['stroke_used_m']:9.1f} "
-                    f"{s['bottomed_out']!s:>6s} {_g(s['bottoming_speed_m_s'], '6.2f')} "
-                    f"{_g(s['peak_load_factor_g'])} {s['dri']:5.1f} "
-                    f"{s['peak_lumbar_load_n']:8.0f} {far:>4s}"
+                    f"{law:15s} {occupant + ' ' + pulse:20s} {1e3 * s.stroke_used_m:9.1f} "
+                    f"{s.bottomed_out!s:>6s} {_g(s.bottoming_speed_m_s, '6.2f')} "
+                    f"{_g(s.peak_load_factor_g)} {s.dri:5.1f} "
+                    f"{s.peak_lumbar_load_n:8.0f} {far:>4s}"
                 )
 
     cushion = cushion_sensitivity()
@@ -347,7 +339,8 @@ def main() -> int:
         {
             "cla_z": cla_z,
             "cases": {
-                key(c): {**r.summary, "stats": r.stats, **notes[key(c)]} for c, r in results.items()
+                key(c): {**r.summary.to_dict(), "stats": r.stats, **notes[key(c)]}
+                for c, r in results.items()
             },
             "published": {
                 "vlea_peak_lumbar_n": published.VLEA_PEAK_LUMBAR_N,

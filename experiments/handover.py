@@ -27,6 +27,7 @@ from seatmj.crash import crash_pulse, run_crash, sh60_crash_plant
 from seatmj.damper import MRDamper
 from seatmj.excitation import TabulatedPulse
 from seatmj.io import prepare_output_dir, save_figure, write_json
+from seatmj.plotting import plot_drops
 from seatmj.units import G
 
 OCCUPANTS = ("5f", "50m", "95m")
@@ -65,14 +66,14 @@ def main() -> int:
     )
     for (seat, occ, pulse), r in results.items():
         s = r.summary
-        ht = "-" if s["handover_time_s"] is None else f"{1e3 * s['handover_time_s']:.1f}"
-        hg = "-" if s["handover_floor_accel_g"] is None else f"{s['handover_floor_accel_g']:.2f}"
-        hv = "-" if s["handover_speed_m_s"] is None else f"{s['handover_speed_m_s']:.2f}"
-        bv = "-" if s["bottoming_speed_m_s"] is None else f"{s['bottoming_speed_m_s']:.2f}"
-        lf = "-" if s["peak_load_factor_g"] is None else f"{s['peak_load_factor_g']:.2f}"
+        ht = "-" if s.handover_time_s is None else f"{1e3 * s.handover_time_s:.1f}"
+        hg = "-" if s.handover_floor_accel_g is None else f"{s.handover_floor_accel_g:.2f}"
+        hv = "-" if s.handover_speed_m_s is None else f"{s.handover_speed_m_s:.2f}"
+        bv = "-" if s.bottoming_speed_m_s is None else f"{s.bottoming_speed_m_s:.2f}"
+        lf = "-" if s.peak_load_factor_g is None else f"{s.peak_load_factor_g:.2f}"
         print(
-            f"{seat + '_' + occ + '_' + pulse:26s} {1e3 * s['stroke_used_m']:9.1f} {s['bottomed_out']!s:>6s} "
-            f"{lf:>8s} {ht:>11s} {hg:>10s} {hv:>6s} {bv:>8s} {s['dri']:5.1f}"
+            f"{seat + '_' + occ + '_' + pulse:26s} {1e3 * s.stroke_used_m:9.1f} {s.bottomed_out!s:>6s} "
+            f"{lf:>8s} {ht:>11s} {hg:>10s} {hv:>6s} {bv:>8s} {s.dri:5.1f}"
         )
     print(
         "The caps reach the column tops at the speed the seat gained on the soft spring;"
@@ -82,34 +83,33 @@ def main() -> int:
     )
     print("\nQuasi-static handover (published design: the caps bottom at a 2 g floor input):")
     for occ in OCCUPANTS:
-        print(
-            f"  {occ}: {results[('retrofit', occ, 'ramp')].summary['handover_floor_accel_g']:.2f} g"
-        )
+        print(f"  {occ}: {results[('retrofit', occ, 'ramp')].summary.handover_floor_accel_g:.2f} g")
     print(f"{len(results)} drops in {elapsed:.1f} s")
 
     fig, axes = plt.subplots(1, 2, figsize=(11, 4))
-    for pulse in ("minor", "severe"):
-        for seat, style in (("unmodified", "-"), ("retrofit", "--")):
-            s = results[(seat, "50m", pulse)].series
-            axes[0].plot(1e3 * s["time_s"], 1e3 * s["stroke_m"], style, label=f"{seat} {pulse}")
-            if seat == "retrofit":
-                axes[1].plot(
-                    1e3 * s["time_s"],
-                    1e3 * s["spring_cap_travel_m"],
-                    style,
-                    label=f"cap travel {pulse}",
-                )
-    axes[0].set_ylabel("FLEA stroke [mm]")
-    axes[1].set_ylabel("spring-cap travel [mm]")
-    for ax in axes:
-        ax.set_xlabel("time [ms]")
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize="small")
+    order = [(seat, pulse) for pulse in ("minor", "severe") for seat in ("unmodified", "retrofit")]
+    style = {"unmodified": "-", "retrofit": "--"}
+    drops = {f"{seat} {pulse}": results[(seat, "50m", pulse)] for seat, pulse in order}
+    caps = {f"cap travel {p}": results[("retrofit", "50m", p)] for s, p in order if s == "retrofit"}
+    plot_drops(
+        drops, "stroke_m", axes[0], 1e3, "FLEA stroke [mm]", {k: style[k.split()[0]] for k in drops}
+    )
+    plot_drops(
+        caps,
+        "spring_cap_travel_m",
+        axes[1],
+        1e3,
+        "spring-cap travel [mm]",
+        dict.fromkeys(caps, "--"),
+    )
     fig.suptitle("50th male: spring-cap handover")
     save_figure(fig, out / "handover.png")
     write_json(
         out / "handover.json",
-        {f"{s}_{o}_{p}": {**r.summary, "stats": r.stats} for (s, o, p), r in results.items()}
+        {
+            f"{s}_{o}_{p}": {**r.summary.to_dict(), "stats": r.stats}
+            for (s, o, p), r in results.items()
+        }
         | {"wall_s": elapsed},
     )
     print(f"wrote {out}/handover.json and handover.png")

@@ -164,9 +164,9 @@ def crash_case(seat: str, control: str, faults=(), sensors="ideal", **kw) -> dic
         CrashJob(seat=seat, control=control, faults=tuple(faults), sensors=sensors, **kw)
     )
     s = r.summary
-    out = {k: s.get(k) for k in CRASH_KEYS}
+    out = {k: getattr(s, k) for k in CRASH_KEYS}
     out["fallbacks"] = [
-        f"{f['reason']} {f['sensor']} at {1e3 * f['start_s']:.1f} ms" for f in s["fallbacks"]
+        f"{f['reason']} {f['sensor']} at {1e3 * f['start_s']:.1f} ms" for f in s.fallbacks
     ]
     return out
 

@@ -113,12 +113,12 @@ def test_interrupted_run_leaves_no_complete_json(tmp_path, monkeypatch):
     out = tmp_path / "run"
     out.mkdir()
     (out / "sweep.json").write_text('{"stale": true}')  # from an earlier run
-    from seatmj import sweep
+    from seatmj import io
 
     def interrupted(*args, **kwargs):
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(sweep, "write_json", interrupted)
+    monkeypatch.setattr(io, "write_json", interrupted)
     code = cli.main(["sweep", "--seat", "sdof", "--frequencies", "5", "--out", str(out), "--quiet"])
     assert code == 130
     assert not (out / "sweep.json").exists()

@@ -133,8 +133,8 @@ def test_mujoco_matches_scipy_biodynamic(law, case):
     lumbar_ref, stroke_ref = biodynamic_reference(
         get_occupant(occupant).body_mass_kg, pulse, controller, mrea
     )
-    assert sim["peak_lumbar_load_n"] == pytest.approx(lumbar_ref, rel=0.01)
-    assert sim["stroke_used_m"] == pytest.approx(stroke_ref, abs=1e-3)
+    assert sim.peak_lumbar_load_n == pytest.approx(lumbar_ref, rel=0.01)
+    assert sim.stroke_used_m == pytest.approx(stroke_ref, abs=1e-3)
 
 
 # --- crash laws -------------------------------------------------------------
@@ -152,7 +152,7 @@ def test_vlea_holds_14_5_g_and_does_not_bottom(occupant):
     below = stroking & (mrea.cp * s["stroke_rate_m_s"] < 0.98 * law.load_n)
     assert below.sum() > 100
     np.testing.assert_allclose(s["damper_force_n"][below], law.load_n, rtol=0.02)
-    assert not r.summary["bottomed_out"]
+    assert not r.summary.bottomed_out
     # where the viscous floor is above the load, the force is the floor: Cp v
     above = stroking & (mrea.cp * s["stroke_rate_m_s"] > 1.02 * law.load_n)
     np.testing.assert_allclose(
@@ -233,7 +233,7 @@ def test_timestep_convergence_of_lumbar_load():
     coarse = run_crash(seat.build(), crash_pulse("severe"), law, MREA()).summary
     fine_seat = MreaSeat("50m", timestep_s=0.5 * seat.timestep_s)
     fine = run_crash(fine_seat.build(), crash_pulse("severe"), law, MREA()).summary
-    assert fine["peak_lumbar_load_n"] == pytest.approx(coarse["peak_lumbar_load_n"], rel=0.01)
+    assert fine.peak_lumbar_load_n == pytest.approx(coarse.peak_lumbar_load_n, rel=0.01)
 
 
 def test_published_vlea_lumbar_loads_are_not_reproduced():
@@ -241,7 +241,7 @@ def test_published_vlea_lumbar_loads_are_not_reproduced():
     (published 7,570 N); see experiments/README.md.  This pins the model's value."""
     seat = MreaSeat("95m")
     r = run_crash(seat.build(), crash_pulse("severe"), Vlea.for_mass(seat.seat_mass_kg), MREA())
-    assert r.summary["peak_lumbar_load_n"] == pytest.approx(10.1e3, rel=0.03)
+    assert r.summary.peak_lumbar_load_n == pytest.approx(10.1e3, rel=0.03)
 
 
 def test_injury_risk_anchors():
@@ -261,7 +261,7 @@ def test_spring_cap_bottoms_at_2g_quasi_static():
     from seatmj.damper import MRDamper
 
     r = run_crash(plant, ramp, FieldOff(), MRDamper(), settle_s=0.0, max_extra_s=0.0)
-    assert r.summary["handover_floor_accel_g"] == pytest.approx(2.0, rel=0.10)
+    assert r.summary.handover_floor_accel_g == pytest.approx(2.0, rel=0.10)
 
 
 def test_unmodified_seat_strokes_at_the_flea_load():
@@ -276,7 +276,7 @@ def test_unmodified_seat_strokes_at_the_flea_load():
     load = plant.model.dof_frictionloss[plant.model.joint("flea_stroke").dofadr[0]]
     assert load == pytest.approx(14.5 * G * 80.0, rel=1e-6)
     np.testing.assert_allclose(np.abs(s["damper_force_n"][stroking]), load, rtol=0.01)
-    assert not r.summary["bottomed_out"]
+    assert not r.summary.bottomed_out
 
 
 def test_crash_cli_writes_the_contract(tmp_path):
@@ -382,7 +382,7 @@ PAIRS = [(o, p) for o in ("5f", "50m", "95m") for p in ("severe", "medium", "min
 def _open_stroke(seat, pulse):
     """Stroke physically open to a law: the lesser of the available stroke and the
     stroke of the same seat with the MREA unpowered (viscous floor only)."""
-    passive = run_crash(seat.build(), pulse, Passive(), MREA()).summary["stroke_used_m"]
+    passive = run_crash(seat.build(), pulse, Passive(), MREA()).summary.stroke_used_m
     return min(seat.stroke_m, passive)
 
 
@@ -397,10 +397,10 @@ def test_stroke_target_with_a_20_ms_lag(occupant, pulse_name):
     mrea = MREA(tau_s=0.02)
     r = run_crash(seat.build(), pulse, stroke_target_for(seat), mrea).summary
     vlea = run_crash(seat.build(), pulse, Vlea.for_mass(seat.seat_mass_kg), mrea).summary
-    passive = run_crash(seat.build(), pulse, Passive(), mrea).summary["stroke_used_m"]
-    assert not r["bottomed_out"]
-    assert r["stroke_used_m"] >= 0.90 * min(seat.stroke_m, passive)
-    assert r["peak_load_factor_g"] <= 1.02 * vlea["peak_load_factor_g"]
+    passive = run_crash(seat.build(), pulse, Passive(), mrea).summary.stroke_used_m
+    assert not r.bottomed_out
+    assert r.stroke_used_m >= 0.90 * min(seat.stroke_m, passive)
+    assert r.peak_load_factor_g <= 1.02 * vlea.peak_load_factor_g
 
 
 # --- the stroke-target law's predictor ---------------------------------------
@@ -518,9 +518,9 @@ def test_stroke_target_uses_the_open_stroke_without_bottoming(occupant, pulse_na
     pulse = crash_pulse(pulse_name)
     r = run_crash(seat.build(), pulse, stroke_target_for(seat), MREA()).summary
     vlea = run_crash(seat.build(), pulse, Vlea.for_mass(seat.seat_mass_kg), MREA()).summary
-    assert not r["bottomed_out"]
-    assert r["stroke_used_m"] >= 0.95 * _open_stroke(seat, pulse)
-    assert r["peak_load_factor_g"] <= 1.02 * vlea["peak_load_factor_g"]
+    assert not r.bottomed_out
+    assert r.stroke_used_m >= 0.95 * _open_stroke(seat, pulse)
+    assert r.peak_load_factor_g <= 1.02 * vlea.peak_load_factor_g
 
 
 def _retrofit_masses(occupant):
@@ -603,9 +603,9 @@ def test_spring_caps_bottom_when_the_lumped_spring_model_says(occupant, pulse_na
     higher, 5-7 % slower)."""
     t_h, v_h, a_h = lumped_handover(occupant, crash_pulse(pulse_name))
     r = _sh60_drop("retrofit", occupant, pulse_name)
-    assert r["handover_time_s"] == pytest.approx(t_h, abs=1.5e-3)
-    assert r["handover_floor_accel_g"] * G == pytest.approx(a_h, rel=0.05)
-    assert r["handover_speed_m_s"] == pytest.approx(v_h, rel=0.10)
+    assert r.handover_time_s == pytest.approx(t_h, abs=1.5e-3)
+    assert r.handover_floor_accel_g * G == pytest.approx(a_h, rel=0.05)
+    assert r.handover_speed_m_s == pytest.approx(v_h, rel=0.10)
 
 
 @pytest.mark.parametrize("occupant", ["5f", "50m", "95m"])
@@ -622,10 +622,10 @@ def test_retrofit_flea_stroke_is_the_speed_gained_on_the_spring(occupant):
     unmod_ref = lumped_flea_stroke(occupant, pulse)
     retro = _sh60_drop("retrofit", occupant, "medium")
     unmod = _sh60_drop("unmodified", occupant, "medium")
-    assert not retro["bottomed_out"]
-    assert retro["stroke_used_m"] == pytest.approx(retro_ref, rel=0.06)
+    assert not retro.bottomed_out
+    assert retro.stroke_used_m == pytest.approx(retro_ref, rel=0.06)
     assert retro_ref > 1.5 * unmod_ref
-    assert retro["stroke_used_m"] > 1.5 * unmod["stroke_used_m"]
+    assert retro.stroke_used_m > 1.5 * unmod.stroke_used_m
 
 
 @pytest.mark.xfail(
@@ -643,11 +643,11 @@ def test_retrofit_strokes_like_the_unmodified_seat():
     for occupant, pulse_name in PAIRS:
         u = _sh60_drop("unmodified", occupant, pulse_name)
         r = _sh60_drop("retrofit", occupant, pulse_name)
-        assert r["stroke_used_m"] == pytest.approx(u["stroke_used_m"], rel=0.05), (
+        assert r.stroke_used_m == pytest.approx(u.stroke_used_m, rel=0.05), (
             occupant,
             pulse_name,
         )
-        assert r["peak_load_factor_g"] == pytest.approx(u["peak_load_factor_g"], rel=0.05)
+        assert r.peak_load_factor_g == pytest.approx(u.peak_load_factor_g, rel=0.05)
 
 
 def test_sh60_seat_with_the_biodynamic_occupant_matches_the_chain_reference():
@@ -682,8 +682,8 @@ def test_sh60_seat_with_the_biodynamic_occupant_matches_the_chain_reference():
         ConstantYield(float(flea)),
         MREA(cp=0.0, v_eps=0.002),
     )
-    assert sim["peak_lumbar_load_n"] == pytest.approx(lumbar_ref, rel=0.03)
-    assert sim["stroke_used_m"] == pytest.approx(stroke_ref, abs=3e-3)
+    assert sim.peak_lumbar_load_n == pytest.approx(lumbar_ref, rel=0.03)
+    assert sim.stroke_used_m == pytest.approx(stroke_ref, abs=3e-3)
 
 
 def test_crash_cli_sh60_with_the_biodynamic_occupant(tmp_path):
@@ -745,11 +745,11 @@ def test_bottomed_sh60_load_factor_converges_with_the_timestep(variant, occupant
     under 1 %.  (With the rigid joint limit: 1,400-2,041 g, set by the step.)"""
     coarse = _sh60_severe(variant, occupant, 1e-4, model).summary
     fine = _sh60_severe(variant, occupant, 5e-5, model).summary
-    assert coarse["bottomed_out"] and fine["bottomed_out"]
-    assert not coarse["end_stop_exhausted"]
-    assert fine["peak_load_factor_g"] == pytest.approx(coarse["peak_load_factor_g"], rel=0.05)
-    assert fine["bottoming_speed_m_s"] == pytest.approx(coarse["bottoming_speed_m_s"], rel=0.01)
-    assert coarse["peak_load_factor_g"] < 200.0
+    assert coarse.bottomed_out and fine.bottomed_out
+    assert not coarse.end_stop_exhausted
+    assert fine.peak_load_factor_g == pytest.approx(coarse.peak_load_factor_g, rel=0.05)
+    assert fine.bottoming_speed_m_s == pytest.approx(coarse.bottoming_speed_m_s, rel=0.01)
+    assert coarse.peak_load_factor_g < 200.0
 
 
 def test_bottomed_mrea_load_factor_converges_with_the_timestep():
@@ -757,8 +757,8 @@ def test_bottomed_mrea_load_factor_converges_with_the_timestep():
     coarse_seat, fine_seat = MreaSeat("50m"), MreaSeat("50m", timestep_s=1e-5)
     coarse = run_crash(coarse_seat.build(), crash_pulse("severe"), Passive(), MREA()).summary
     fine = run_crash(fine_seat.build(), crash_pulse("severe"), Passive(), MREA()).summary
-    assert coarse["bottomed_out"]
-    assert fine["peak_load_factor_g"] == pytest.approx(coarse["peak_load_factor_g"], rel=0.05)
+    assert coarse.bottomed_out
+    assert fine.peak_load_factor_g == pytest.approx(coarse.peak_load_factor_g, rel=0.05)
 
 
 def test_sh60_end_stop_force_is_eq_1_15():
@@ -768,11 +768,11 @@ def test_sh60_end_stop_force_is_eq_1_15():
 
     r = _sh60_severe("retrofit", "50m", 1e-4)
     s = r.series
-    over = s["stroke_m"] - r.summary["available_stroke_m"]
+    over = s["stroke_m"] - r.summary.available_stroke_m
     np.testing.assert_allclose(s["stop_force_n"], EndStop().force(over), rtol=1e-9, atol=1e-6)
     peak = np.max(s["damper_force_n"] + s["stop_force_n"])
     mass = r.plant.supported_mass_kg
-    assert r.summary["peak_load_factor_g"] == pytest.approx(peak / (mass * G), rel=1e-12)
+    assert r.summary.peak_load_factor_g == pytest.approx(peak / (mass * G), rel=1e-12)
 
 
 @pytest.mark.parametrize("unilateral", [True, False])
@@ -788,12 +788,12 @@ def test_occupant_lifts_off_the_cushion(unilateral):
     extension = x.max() - x[x.argmax() :].min()
     if unilateral:
         assert extension < 0.05
-        assert r.summary["peak_interface_tension_n"] == 0.0
-        assert r.summary["peak_lumbar_tension_n"] < 500.0
+        assert r.summary.peak_interface_tension_n == 0.0
+        assert r.summary.peak_lumbar_tension_n < 500.0
     else:
         assert extension > 0.2
-        assert r.summary["peak_interface_tension_n"] > 3000.0
-        assert r.summary["peak_lumbar_tension_n"] > 3000.0
+        assert r.summary.peak_interface_tension_n > 3000.0
+        assert r.summary.peak_lumbar_tension_n > 3000.0
 
 
 def test_interface_force_twin_matches_the_kernel_lumbar_balance():
@@ -846,9 +846,9 @@ def test_a_seat_through_the_buffer_reports_no_load_factor():
 
     plant = sh60_crash_plant("unmodified", "95m")
     s = run_crash(plant, TriangularPulse(20.0, 100.0 * G), FieldOff(), MRDamper()).summary
-    assert s["bottomed_out"] and s["end_stop_exhausted"]
-    assert s["peak_load_factor_g"] is None and s["injury_risk"] is None
-    assert s["bottoming_speed_m_s"] > 10.0
+    assert s.bottomed_out and s.end_stop_exhausted
+    assert s.peak_load_factor_g is None and s.injury_risk is None
+    assert s.bottoming_speed_m_s > 10.0
 
 
 def test_tracking_error_is_a_fraction_of_the_laws_load():
@@ -864,12 +864,12 @@ def test_tracking_error_is_a_fraction_of_the_laws_load():
     f_l = float(np.max(want))
     assert np.ptp(want) < 1e-6 * f_l  # VLEA's demand is constant while stroking
     err = (got - want) / f_l
-    assert r.summary["peak_tracking_error"] == pytest.approx(np.max(np.abs(err)), rel=1e-12)
-    assert r.summary["rms_tracking_error"] == pytest.approx(np.sqrt(np.mean(err**2)), rel=1e-12)
+    assert r.summary.peak_tracking_error == pytest.approx(np.max(np.abs(err)), rel=1e-12)
+    assert r.summary.rms_tracking_error == pytest.approx(np.sqrt(np.mean(err**2)), rel=1e-12)
     idle = run_crash_job(
         CrashJob(seat="mrea", control="stroke-target", occupant="5f", pulse="minor")
     ).summary
-    assert idle["peak_tracking_error"] is None and idle["rms_tracking_error"] is None
+    assert idle.peak_tracking_error is None and idle.rms_tracking_error is None
 
 
 @pytest.mark.parametrize("seat", ["retrofit", "unmodified"])
@@ -885,7 +885,7 @@ def test_sh60_bottoming_is_stopped_by_the_forces_on_the_stroke(seat):
     s, t = r.series, r.series["time_s"]
     mass = r.plant.supported_mass_kg
     on = np.flatnonzero(s["stop_force_n"] > 0)
-    assert on.size and r.summary["bottomed_out"]
+    assert on.size and r.summary.bottomed_out
     i0 = on[0]
     i1 = i0 + np.flatnonzero(s["stroke_rate_m_s"][i0:] <= 0)[0]
     assert np.all(s["floor_accel_m_s2"][i0:i1] == 0)  # the pulse is over

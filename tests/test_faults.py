@@ -148,7 +148,7 @@ def test_power_loss_on_the_mrea_seat_leaves_the_viscous_floor():
     passive = run_crash(plant, pulse, build_crash_controller("passive", seat), MREA())
     assert np.max(np.abs(lost.series["yield_force_n"])) == 0.0
     np.testing.assert_allclose(lost.series["stroke_m"], passive.series["stroke_m"], atol=1e-12)
-    assert lost.summary["faults"][0]["started_s"] == 0.0
+    assert lost.summary.faults[0]["started_s"] == 0.0
 
 
 # --- sensor faults -----------------------------------------------------------------
@@ -199,7 +199,7 @@ def test_nan_sensor_in_a_crash_falls_back_to_a_constant_yield(law, sensor):
     for name in ("stroke_m", "damper_force_n", "yield_force_n"):
         assert np.all(np.isfinite(result.series[name])), name
     used = kernel.law_sensors(controller.kind) >> SENSORS.index(sensor) & 1
-    fallbacks = result.summary["fallbacks"]
+    fallbacks = result.summary.fallbacks
     assert len(fallbacks) == used
     if used:
         assert fallbacks[0]["safe_state"] == "constant yield"

@@ -15,6 +15,7 @@ from seatmj import cli, iso2631
 from seatmj.damper import MRDamper
 from seatmj.errors import ParameterError
 from seatmj.excitation import CockpitSpectrum, Harmonic, cockpit_preset
+from seatmj.io import write_ride
 from seatmj.ride import RideJob, run_ride
 from seatmj.runners import SweepJob, build_controller, build_damper, build_plant
 from seatmj.sweep import measure_point
@@ -55,8 +56,8 @@ def test_same_seed_bit_identical_other_seed_different(tmp_path):
         assert np.array_equal(a.accel[name], b.accel[name])
         assert np.array_equal(a.weighted[name], b.weighted[name])
     assert a.metrics == b.metrics
-    a.write(tmp_path / "a", plot=False)
-    b.write(tmp_path / "b", plot=False)
+    write_ride(a, tmp_path / "a", plot=False)
+    write_ride(b, tmp_path / "b", plot=False)
     assert (tmp_path / "a" / "ride.csv").read_bytes() == (tmp_path / "b" / "ride.csv").read_bytes()
     other = run_ride(
         RideJob(

@@ -126,9 +126,9 @@ def test_a_crash_case_is_the_crash_runner(tmp_path):
     assert again[0] == fresh and again[1] == fresh and len(plants) == 1
     record = study.run_case("crash", "x", inputs)
     assert record["status"] == "ok"
-    assert record["metrics"]["stroke_used_m"] == fresh["stroke_used_m"]
-    assert record["metrics"]["peak_lumbar_load_n"] == fresh["peak_lumbar_load_n"]
-    assert record["metrics"]["pulse.peak_g"] == fresh["pulse"]["peak_g"]
+    assert record["metrics"]["stroke_used_m"] == fresh.stroke_used_m
+    assert record["metrics"]["peak_lumbar_load_n"] == fresh.peak_lumbar_load_n
+    assert record["metrics"]["pulse.peak_g"] == fresh.pulse.peak_g
     assert record["config"]["damper"]["cp"] == pytest.approx(1000.0)  # 1 N s/mm in N s/m
 
 

@@ -15,7 +15,7 @@ import stat
 
 import pytest
 
-from seatmj import cli, sweep
+from seatmj import cli, io, sweep
 from seatmj.units import G
 
 
@@ -49,9 +49,9 @@ def no_stimulation(monkeypatch):
         raise AssertionError("the run simulated before reporting the error")
 
     monkeypatch.setattr(sweep, "measure_point", forbidden)
-    import seatmj.crash
+    import seatmj.crash.run
 
-    monkeypatch.setattr(seatmj.crash, "run_crash", forbidden)
+    monkeypatch.setattr(seatmj.crash.run, "run_crash", forbidden)
 
 
 SDOF = ("sweep", "--seat", "sdof")
@@ -191,13 +191,13 @@ def test_3_unconverged_point_is_said_everywhere(tmp_path, capsys, monkeypatch):
     """A point stopped by the time limit before settling is flagged on the terminal,
     in the JSON, in the CSV's header comment and in the figure (red marker + note)."""
     figures = []
-    save = sweep.save_figure
+    save = io.save_figure
 
     def keep(fig, path):
         figures.append([t.get_text() for ax in fig.axes for t in ax.texts])
         return save(fig, path)
 
-    monkeypatch.setattr(sweep, "save_figure", keep)
+    monkeypatch.setattr(io, "save_figure", keep)
     # 1.6 s: three 0.5 s blocks fit, and the SDOF seat's 8 Hz transient has not settled
     code, out, _ = run(capsys, *SDOF, "--frequencies", 8, "--max-time-s", 1.6, "--out", tmp_path)
     assert code == 0

@@ -335,6 +335,7 @@ def _add_sweep(sub) -> None:
 
 def _cmd_sweep(args) -> int:
     from . import runners
+    from .io import write_sweep
     from .sweep import SweepSettings, frequency_grid
 
     check_applicable(args)
@@ -353,7 +354,7 @@ def _cmd_sweep(args) -> int:
     result = runners.run_sweep_job(job, settings=settings, progress=not args.quiet)
     if seat_psd is not None:
         result.derived["seat_psd"] = _seat_from_sweep(result, args.seat_psd, *seat_psd)
-    paths = result.write(args.out)
+    paths = write_sweep(result, args.out)
     if args.rrd is not None:
         from .recording import record_sweep
 
@@ -486,6 +487,7 @@ def _vibration_seat_options(args) -> dict:
 
 
 def _cmd_ride(args) -> int:
+    from .io import write_ride
     from .ride import RideJob, ride_summary, run_ride
 
     check_applicable(args)
@@ -499,7 +501,7 @@ def _cmd_ride(args) -> int:
     )
     prepare_outputs(args, "ride.json")
     result = run_ride(job, progress=not args.quiet)
-    paths = result.write(args.out)
+    paths = write_ride(result, args.out)
     if not args.quiet:
         print(ride_summary(result))
         print(f"wrote {', '.join(str(p) for p in paths.values())}")
@@ -675,22 +677,18 @@ def _print_crash_summary(summary: dict) -> None:
 
 
 def crash_suspect(summary: dict) -> list[str]:
-    """Suspect findings of a crash summary (bottoming, stroke beyond the available)."""
-    notes = []
-    used, available = summary.get("stroke_used_m"), summary.get("available_stroke_m")
-    if used is not None and available is not None and math.isfinite(available):
-        if used > available:
-            notes.append(
-                f"stroke used {used:.3f} m exceeds the available {available:.3f} m: the seat "
-                "went past its stroke onto the end stop"
-            )
-    if summary.get("bottomed_out"):
-        notes.append("the seat bottomed out: the peak loads include the end-stop impact")
-    return notes
+    """Suspect findings of a crash summary dict (bottoming, stroke beyond the available):
+    :func:`seatmj.crash.suspect_findings`."""
+    from .crash import suspect_findings
+
+    return suspect_findings(
+        summary.get("stroke_used_m"), summary.get("available_stroke_m"), summary.get("bottomed_out")
+    )
 
 
 def _cmd_crash(args) -> int:
-    from .crash import CrashJob, run_crash_job, write_crash
+    from .crash import CrashJob, run_crash_job
+    from .io import write_crash
 
     check_applicable(args)
     _known_crash_control(args)
@@ -714,20 +712,19 @@ def _cmd_crash(args) -> int:
     _check_pulse_file(args)
     prepare_outputs(args, "crash.json")
     result = run_crash_job(job)
-    suspect = crash_suspect(result.summary)
-    result.summary["suspect"] = suspect
+    suspect = result.summary.suspect()
     paths = write_crash(result, args.out)
     if args.rrd is not None:
         from .recording import record_crash
 
         paths["rrd"] = record_crash(result, result.plant, result.trace, args.rrd)
     if not args.quiet:
-        _print_crash_summary(result.summary)
+        _print_crash_summary(result.summary.to_dict())
         for note in suspect:
             print(f"SUSPECT: {note}")
-        for f in result.summary.get("faults", []):
+        for f in result.summary.faults:
             print(f"fault    {f['fault']:30s} started {f['started_s']}")
-        for f in result.summary.get("fallbacks", []):
+        for f in result.summary.fallbacks:
             print(
                 f"fallback {f['reason']} {f['sensor']}: {f['safe_state']} "
                 f"{f['start_s']}-{f['end_s']} s"

@@ -10,6 +10,7 @@ run: an interrupted or failed run leaves none.
 
 from __future__ import annotations
 
+import csv
 import json
 import math
 import os
@@ -17,10 +18,16 @@ import stat
 import tempfile
 from collections.abc import Callable
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .errors import SeatmjError
+
+if TYPE_CHECKING:
+    from .crash import CrashResult
+    from .ride import RideResult
+    from .sweep import SweepResult
 
 
 def _check_out_name(out: Path) -> None:
@@ -93,8 +100,6 @@ def read_table_csv(path: Path, header: tuple[str, ...], what: str = "file") -> n
     lines are skipped.  Clear errors name a missing file, a folder, a FIFO or
     other non-regular file, unreadable text, a wrong header and a bad row.
     """
-    import csv
-
     path = Path(path)
     try:
         mode = path.stat().st_mode
@@ -180,7 +185,97 @@ def write_csv(
     return atomic_write(path, write)
 
 
+def _csv_notes(suspect: list[str], notes: list[str] = ()) -> tuple[str, ...]:
+    """A result's suspect findings and notes as CSV comment lines (no commas)."""
+    return tuple(f"SUSPECT: {n.replace(',', ';')}" for n in suspect) + tuple(
+        f"NOTE: {n.replace(',', ';')}" for n in notes
+    )
+
+
 def save_figure(fig, path: Path) -> Path:
     """Save a matplotlib figure atomically (format from ``path``'s suffix)."""
     fmt = Path(path).suffix.lstrip(".") or "png"
     return atomic_write(path, lambda p: fig.savefig(p, format=fmt, dpi=120))
+
+
+# --- result sets: CSV, figure and, last, the JSON summary ----------------------------
+# The figures come from seatmj.plotting, imported when a figure is asked for
+# (matplotlib is a heavy import the study workers and --no-plot runs do without).
+
+
+def write_sweep(result: SweepResult, out_dir: Path, plot: bool = True) -> dict[str, Path]:
+    """Write ``sweep.csv``, ``sweep.png`` and, last, ``sweep.json`` into ``out_dir``."""
+    out = prepare_output_dir(out_dir, "sweep.json")
+    names = list(result.transmissibility)
+    paths = {
+        "csv": write_csv(
+            out / "sweep.csv",
+            ["frequency_hz", *names],
+            [result.frequency_hz, *(result.transmissibility[n] for n in names)],
+            notes=_csv_notes(result.suspect(), result.notes()),
+        )
+    }
+    if plot:
+        from .plotting import sweep_figure
+
+        paths["png"] = save_figure(sweep_figure(result), out / "sweep.png")
+    payload = dict(result.config)
+    payload.update(result.to_dict())
+    del payload["config"]
+    paths["json"] = write_json(out / "sweep.json", payload)
+    return paths
+
+
+def write_crash(result: CrashResult, out_dir: Path, plot: bool = True) -> dict[str, Path]:
+    """Write ``crash.csv``, ``crash.png`` and, last, ``crash.json`` into ``out_dir``.
+
+    The suspect findings (:meth:`seatmj.crash.CrashSummary.suspect`) are in the
+    JSON (``suspect``), the CSV's ``#`` comment lines and the figure."""
+    out = prepare_output_dir(out_dir, "crash.json")
+    names = list(result.series)
+    suspect = result.summary.suspect()
+    paths = {
+        "csv": write_csv(
+            out / "crash.csv",
+            names,
+            [result.series[n] for n in names],
+            notes=_csv_notes(suspect),
+        )
+    }
+    if plot:
+        from .plotting import crash_figure
+
+        paths["png"] = save_figure(crash_figure(result), out / "crash.png")
+    payload = {
+        "config": result.config,
+        **result.summary.to_dict(),
+        "suspect": suspect,
+        "stats": result.stats,
+    }
+    paths["json"] = write_json(out / "crash.json", payload)
+    return paths
+
+
+def write_ride(result: RideResult, out_dir: Path, plot: bool = True) -> dict[str, Path]:
+    """Write ``ride.csv`` (sampled at ``config["csv_rate_hz"]``), ``ride.png`` and,
+    last, ``ride.json`` into ``out_dir``."""
+    out = prepare_output_dir(out_dir, "ride.json")
+    step = max(1, round(result.sample_rate_hz / result.config["csv_rate_hz"]))
+    names = list(result.accel)
+    header = ["time_s"]
+    columns = [result.time_s[::step]]
+    for n in names:
+        header.append(f"{n}_m_s2")
+        columns.append(result.accel[n][::step])
+    for n in names:
+        header.append(f"{n}_weighted_m_s2")
+        columns.append(result.weighted[n][::step])
+    paths = {"csv": write_csv(out / "ride.csv", header, columns)}
+    if plot:
+        from .plotting import ride_figure
+
+        paths["png"] = save_figure(ride_figure(result), out / "ride.png")
+    payload = result.to_dict()
+    payload["stats"] = {**result.stats, "csv_step": step}
+    paths["json"] = write_json(out / "ride.json", payload)
+    return paths

@@ -20,9 +20,9 @@ from __future__ import annotations
 
 import math
 from dataclasses import asdict, dataclass, field
-from pathlib import Path
 
 import numpy as np
+from scipy.interpolate import PchipInterpolator
 
 from . import iso2631
 from .errors import ParameterError
@@ -141,38 +141,6 @@ class RideResult:
 
     def to_dict(self) -> dict:
         return {"config": self.config, "metrics": self.metrics, **self.summary, "stats": self.stats}
-
-    def write(self, out_dir: Path, plot: bool = True) -> dict[str, Path]:
-        """Write ``ride.csv``, ``ride.png`` and, last, ``ride.json`` into ``out_dir``."""
-        from .io import prepare_output_dir, save_figure, write_csv, write_json
-
-        out = prepare_output_dir(out_dir, "ride.json")
-        step = max(1, round(self.sample_rate_hz / self.config["csv_rate_hz"]))
-        names = list(self.accel)
-        header = ["time_s"]
-        columns = [self.time_s[::step]]
-        for n in names:
-            header.append(f"{n}_m_s2")
-            columns.append(self.accel[n][::step])
-        for n in names:
-            header.append(f"{n}_weighted_m_s2")
-            columns.append(self.weighted[n][::step])
-        paths = {"csv": write_csv(out / "ride.csv", header, columns)}
-        if plot:
-            import matplotlib
-
-            matplotlib.use("Agg")
-            import matplotlib.pyplot as plt
-
-            from .plotting import plot_ride
-
-            fig = plot_ride(self)
-            paths["png"] = save_figure(fig, out / "ride.png")
-            plt.close(fig)
-        payload = self.to_dict()
-        payload["stats"] = {**self.stats, "csv_step": step}
-        paths["json"] = write_json(out / "ride.json", payload)
-        return paths
 
 
 def run_ride(job: RideJob, progress: bool = False) -> RideResult:
@@ -329,8 +297,6 @@ def seat_from_sweep(
     mean square (over the PSD's whole range) that lies inside the swept range:
     below 1 the SEAT ignores the rest.
     """
-    from scipy.interpolate import PchipInterpolator
-
     f_sw = np.asarray(frequency_hz, dtype=float)
     order = np.argsort(f_sw)
     f_sw = f_sw[order]

@@ -360,7 +360,7 @@ def _crash_metrics(job) -> tuple[dict, dict]:
     from .crash import run_crash_job
 
     result = run_crash_job(job, plants=_bounded(_PLANTS))
-    return result.summary, {"config": result.config, "stats": result.stats}
+    return result.summary.to_dict(), {"config": result.config, "stats": result.stats}
 
 
 def _sweep_metrics(job) -> tuple[dict, dict]:

@@ -23,7 +23,8 @@ exhausts the machine or returns numbers the step cannot resolve.
 Suspect points (unconverged, the seat resting on a joint limit) are listed
 by :meth:`SweepResult.suspect`, a saturated damper (a physical limit, common
 under skyhook) by :meth:`SweepResult.notes`; both are written to the JSON
-(``suspect``, ``notes``), the CSV's ``#`` comment lines and the figure.
+(``suspect``, ``notes``), the CSV's ``#`` comment lines and the figure
+(:func:`seatmj.io.write_sweep`, :func:`seatmj.plotting.plot_sweep`).
 """
 
 from __future__ import annotations
@@ -36,7 +37,6 @@ import time
 from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import asdict, dataclass, field, replace
-from pathlib import Path
 
 import mujoco
 import numpy as np
@@ -45,7 +45,6 @@ from .controllers import Controller
 from .damper import MRDamper
 from .errors import ParameterError
 from .excitation import Sine
-from .io import prepare_output_dir, save_figure, write_csv, write_json
 from .kernel import LOG_WIDTH
 from .metrics import single_bin_dft
 from .models import Plant
@@ -220,16 +219,6 @@ class SweepResult:
             "while the law asked for more): the law's force is clipped, a physical limit"
         ]
 
-    def _short_suspect(self) -> str:
-        """The suspect findings in a few words per kind (for the figure)."""
-        parts = []
-        for word, bad in (("did not settle", [p for p in self.points if not p.converged]),):
-            if bad:
-                parts.append(f"{word} at " + ", ".join(f"{p.frequency_hz:g}" for p in bad) + " Hz")
-        if self.stats.get("limits_at_rest"):
-            parts.append("seat on joint limits at rest: " + ", ".join(self.stats["limits_at_rest"]))
-        return "\n".join(parts)
-
     def harmonics(self) -> dict[str, dict]:
         """|T| per channel at the rotor harmonics inside the swept range.
 
@@ -274,77 +263,6 @@ class SweepResult:
         if any(p.faults.get("faults") for p in self.points):  # issue 15: per frequency
             out["fault_log"] = [dict(p.faults, frequency_hz=p.frequency_hz) for p in self.points]
         return out
-
-    def write(self, out_dir: Path, plot: bool = True) -> dict[str, Path]:
-        """Write ``sweep.csv``, ``sweep.png`` and, last, ``sweep.json`` into ``out_dir``."""
-        out = prepare_output_dir(out_dir, "sweep.json")
-        names = list(self.transmissibility)
-        suspect = self.suspect()
-        paths = {
-            "csv": write_csv(
-                out / "sweep.csv",
-                ["frequency_hz", *names],
-                [self.frequency_hz, *(self.transmissibility[n] for n in names)],
-                notes=tuple(f"SUSPECT: {n.replace(',', ';')}" for n in suspect)
-                + tuple(f"NOTE: {n.replace(',', ';')}" for n in self.notes()),
-            )
-        }
-        if plot:
-            import matplotlib
-
-            matplotlib.use("Agg")
-            import matplotlib.pyplot as plt
-
-            from .plotting import plot_transmissibility
-
-            fig, ax = plt.subplots(figsize=(7, 4.5))
-            plot_transmissibility(self, ax=ax)
-            c = self.config
-            who = c.get("occupant") or f"{c.get('mass_kg')} kg"
-            ax.set_title(
-                f"{c.get('seat', '')} seat, {c.get('control', '')}, {who}, "
-                f"{c.get('amplitude_g', '')} g",
-                fontsize=9,
-            )
-            bad = [i for i, p in enumerate(self.points) if not p.converged]
-            for name in [n for n in names if n != "base_z"]:
-                ax.plot(
-                    self.frequency_hz[bad],
-                    self.transmissibility[name][bad],
-                    "x",
-                    color="red",
-                    ms=9,
-                    mew=2,
-                    label="suspect point" if name == names[0] else None,
-                )
-            for k, note in enumerate(self.notes()):
-                ax.text(
-                    0.01,
-                    0.99 - 0.05 * k,
-                    "NOTE: " + note.split(":")[0],
-                    transform=ax.transAxes,
-                    fontsize=7,
-                    color="0.3",
-                    va="top",
-                )
-            if suspect:
-                ax.legend()
-                ax.text(
-                    0.01,
-                    0.01,
-                    "SUSPECT (details in sweep.json 'suspect'):\n" + self._short_suspect(),
-                    transform=ax.transAxes,
-                    fontsize=7,
-                    color="red",
-                    va="bottom",
-                )
-            paths["png"] = save_figure(fig, out / "sweep.png")
-            plt.close(fig)
-        payload = dict(self.config)
-        payload.update(self.to_dict())
-        del payload["config"]
-        paths["json"] = write_json(out / "sweep.json", payload)
-        return paths
 
 
 NOISY_START_RTOL = 0.05

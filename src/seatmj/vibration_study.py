@@ -10,15 +10,18 @@ every configuration there too, and forms the reductions
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
+from scipy.optimize import lsq_linear
 
+from .damper import MRDamper
 from .errors import SimulationError
 from .metrics import reduction
 from .modes import modal_analysis
 from .published import ROTOR_1P_HZ, ROTOR_4P_HZ
-from .sh60 import SH60Seat
+from .runners import build_controller
+from .sh60 import CALIBRATED, PARAMETERS, SH60Seat, frictionless, pan_mode
 from .sweep import SweepResult, SweepSettings, frequency_grid, run_sweep
 from .units import G
 
@@ -84,12 +87,6 @@ def _plant_controller_damper(
     The retrofit's damper carries the MR response lag of the parameter set
     (``damper_lag_s``, 7-8 ms measured, Eq. 3.3) on the controller's desired force.
     """
-    from dataclasses import replace
-
-    from .damper import MRDamper
-    from .runners import build_controller
-    from .sh60 import CALIBRATED
-
     occupant, _, cushion = CONDITIONS[condition]
     params = seat_params or CALIBRATED
     if timestep_s is not None:
@@ -122,9 +119,6 @@ def linear_rocking_mode_hz(condition: str, seat_params=None) -> float:
     """The unmodified seat's pan-bending mode of the frictionless linearization [Hz]
     (the mode with the largest pan-flexure share below 25 Hz): the start of the
     search for the measured second rocking peak."""
-    from .modes import modal_analysis
-    from .sh60 import CALIBRATED, frictionless, pan_mode
-
     occupant, _, cushion = CONDITIONS[condition]
     params = frictionless(seat_params or CALIBRATED)
     plant = SH60Seat("unmodified", occupant, cushion=cushion, params=params).build()
@@ -291,8 +285,6 @@ def one_p_sigma(params, settings: SweepSettings = SweepSettings()) -> tuple[floa
     """How ill-conditioned 1P is: its change when the suspension stiffness moves by
     the spring-rate tolerance (skyhook retrofit only; the unmodified seat has no
     suspension).  Returns (sigma_1P = TARGET_SIGMA + |change|, |change|)."""
-    from dataclasses import replace
-
     cond = CALIBRATION_CONDITION
     t = []
     for scale in (1.0 - SUSPENSION_RATE_TOLERANCE, 1.0 + SUSPENSION_RATE_TOLERANCE):
@@ -347,8 +339,6 @@ def entries_at(
 def _band_step(name: str, value: float) -> float:
     """Finite-difference step of an estimate: a quarter of its range, towards the
     range's farther end."""
-    from .sh60 import PARAMETERS
-
     lo, hi = PARAMETERS[name].range
     return 0.25 * (hi - lo) * (1.0 if hi - value >= value - lo else -1.0)
 
@@ -359,10 +349,6 @@ def propagate(jac: dict, base: dict, names, x: np.ndarray, params, calibrated):
     redone per sample: the calibrated parameters move to minimize the calibration
     case's weighted residuals, within their ranges (a bounded least-squares
     problem).  Returns (bands, values, calibrated-parameter changes)."""
-    from scipy.optimize import lsq_linear
-
-    from .sh60 import PARAMETERS
-
     est = [n for n in names if n in BAND_ESTIMATES]
     ne = len(est)
     dx = x - np.array([getattr(params, n) for n in est])
@@ -414,11 +400,7 @@ def prediction_bands(
     re-calibration's changes.  Returns ``{condition: {entry: [p10, p50,
     p90]}}`` with the samples and the Jacobians.
     """
-    from dataclasses import replace
-
-    from scipy.stats import qmc
-
-    from .sh60 import CALIBRATED, PARAMETERS
+    from scipy.stats import qmc  # scipy.stats: a 1-2 s import only the bands need
 
     params = seat_params or CALIBRATED
     conds = list(CONDITIONS)

@@ -1,0 +1,178 @@
+"""Crash pulses: the presets, a user's shaped pulse, a pulse CSV, a noisy pulse.
+
+Pulses are the floor's upward acceleration (its deceleration while it is being
+stopped); everything starts moving down at the sink rate with the floor, so in
+the floor frame every body starts at rest and the pulse is the only input.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from ..criteria import PULSE_CFC, cfc_filter
+from ..errors import ParameterError
+from ..excitation import (
+    HalfSinePulse,
+    TabulatedPulse,
+    TrapezoidalPulse,
+    TriangularPulse,
+    triangular_pulse_acceleration,
+)
+from ..units import FT_PER_S, G
+
+if TYPE_CHECKING:
+    from .run import CrashJob
+
+FAR_TEST1_DELTA_V_M_S = 30.0 * FT_PER_S
+"""14 CFR 27.562(b)(1) / 29.562(b)(1), test 1: velocity change of at least 30 ft/s [m/s]."""
+FAR_TEST1_PEAK_TIME_S = 0.031
+"""Test 1: the peak floor deceleration is reached within 0.031 s [s] (and is >= 30 g)."""
+FAR_TEST1_STROKE_AXIS_DEG = 30.0
+"""Test 1 cants the rotorcraft's longitudinal axis 60 deg to the impact velocity: the
+velocity is 30 deg off the seat's vertical (stroke) axis [deg]."""
+_FAR_AXIS = math.cos(math.radians(FAR_TEST1_STROKE_AXIS_DEG))
+
+PULSES = {
+    # name: (sink rate [m/s], peak [g]) -- docs/physics.md 6
+    "severe": (12.8, 51.0),
+    "medium": (30.0 * FT_PER_S, 30.0),
+    "minor": (21.0 * FT_PER_S, 20.0),
+    # the stroke-axis component of FAR test 1 (symmetric triangle, peak at 0.031 s:
+    # 30.07 g along the impact vector, 30 ft/s), times cos 30 deg; see crash_pulse
+    "far-29.562-test1": (
+        FAR_TEST1_DELTA_V_M_S * _FAR_AXIS,
+        FAR_TEST1_DELTA_V_M_S / FAR_TEST1_PEAK_TIME_S / G * _FAR_AXIS,
+    ),
+}
+
+SHAPES = ("triangle", "half-sine", "trapezoid")
+"""Shapes of a user pulse given by its sink rate and peak."""
+
+
+def crash_pulse(name: str) -> TriangularPulse:
+    """A preset triangular pulse (``severe``, ``medium``, ``minor``, ``far-29.562-test1``).
+
+    ``far-29.562-test1`` is the component along the seat's stroke axis of the
+    14 CFR 27.562 / 29.562 test 1 floor pulse, simplified: the regulation's minimum
+    pulse (30 ft/s, peak reached at 0.031 s, at least 30 g) as a symmetric triangle
+    with its peak at 0.031 s (30.07 g along the impact vector), times cos 30 deg =
+    0.866 for the 60 deg cant (25.98 ft/s, 26.0 g along the stroke).  The
+    longitudinal component (0.5 of the pulse) is not modelled, nor is the seat's
+    attitude: the MREA seat's equations carry no gravity and the SH-60 seats keep
+    1 g along the stroke (cos 30 deg g in the test).
+    """
+    try:
+        sink, peak_g = PULSES[name]
+    except KeyError:
+        raise ParameterError(f"unknown pulse {name!r}; choose one of {', '.join(PULSES)}") from None
+    return TriangularPulse(sink, peak_g * G)
+
+
+MAX_PULSE_S = 2.0
+"""Longest crash pulse accepted [s] (the presets last 51-64 ms): a duration and memory
+budget (a drop holds ~1 MB of step data per simulated 10 ms)."""
+
+
+def pulse_from_csv(path: Path, dt: float, cfc: float | None = PULSE_CFC) -> TabulatedPulse:
+    """Read a pulse CSV with header ``time_s,accel_g`` (floor upward acceleration in g).
+
+    A measured pulse carries noise: unless ``cfc`` is None the samples are filtered
+    with the SAE J211 channel-frequency-class filter (default CFC 60, -3 dB at
+    100 Hz; :func:`seatmj.criteria.cfc_filter`), which needs uniformly spaced times
+    (to 0.1 % of the step) and at least 10 samples per 1.667 CFC period.  The
+    filtered samples are then resampled linearly onto the run's step ``dt`` [s].
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise ParameterError(f"pulse file not found: {path}")
+    try:
+        with path.open(newline="", encoding="utf-8-sig") as fh:
+            rows = list(csv.reader(fh))
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ParameterError(f"cannot read pulse file {path}: {exc}") from None
+    if not rows or [c.strip() for c in rows[0]] != ["time_s", "accel_g"]:
+        raise ParameterError(f"pulse file {path} must start with the header 'time_s,accel_g'")
+    try:
+        data = np.array([[float(a), float(b)] for a, b in (r for r in rows[1:] if r)])
+    except ValueError:
+        raise ParameterError(f"pulse file {path} has a row that is not two numbers") from None
+    if data.ndim != 2 or data.shape[0] < 2:
+        raise ParameterError(f"pulse file {path} needs at least two data rows")
+    if not np.all(np.isfinite(data)):
+        raise ParameterError(f"pulse file {path} has non-finite values")
+    time_s, accel = data[:, 0], data[:, 1] * G
+    if np.any(np.diff(time_s) <= 0):
+        raise ParameterError(f"pulse file {path}: times must increase strictly")
+    span = float(np.ptp(time_s))
+    if span > MAX_PULSE_S:
+        raise ParameterError(f"pulse file {path} lasts {span:.3g} s; at most {MAX_PULSE_S:g} s")
+    if cfc is not None:
+        step = np.diff(time_s)
+        if np.ptp(step) > 1e-3 * np.mean(step):
+            raise ParameterError(
+                f"pulse file {path} is not uniformly sampled: the CFC {cfc:g} filter needs "
+                "equal time steps (or turn filtering off)"
+            )
+        try:
+            accel = cfc_filter(accel, 1.0 / float(np.mean(step)), cfc)
+        except ParameterError as exc:
+            raise ParameterError(f"pulse file {path}: {exc}") from None
+    return TabulatedPulse(time_s, accel, dt)
+
+
+def make_pulse(job: CrashJob, dt: float):
+    if job.pulse is not None:
+        return crash_pulse(job.pulse), {
+            "preset": job.pulse,
+            **dict(zip(("sink_rate_m_s", "peak_g"), PULSES[job.pulse], strict=True)),
+        }
+    if job.pulse_file is not None:
+        pulse = pulse_from_csv(Path(job.pulse_file), dt, job.pulse_cfc)
+        return pulse, {"file": str(job.pulse_file), "cfc": job.pulse_cfc}
+    desc = {"sink_rate_m_s": job.sink_rate, "peak_g": job.peak_g, "shape": job.shape or "triangle"}
+    return shaped_pulse(job.shape or "triangle", job.sink_rate, job.peak_g * G, dt), desc
+
+
+def shaped_pulse(shape: str, sink_rate: float, peak: float, dt: float):
+    """A pulse of ``shape`` (``SHAPES``) stopping ``sink_rate`` [m/s] at peak ``peak``
+    [m/s^2]; the sampled shapes are sampled every ``dt`` [s]."""
+    if shape == "triangle":
+        return TriangularPulse(sink_rate, peak)
+    if shape == "half-sine":
+        return HalfSinePulse(sink_rate, peak, dt)
+    if shape == "trapezoid":
+        return TrapezoidalPulse(sink_rate, peak, dt)
+    raise ParameterError(f"unknown pulse shape {shape!r}; choose one of {', '.join(SHAPES)}")
+
+
+NOISE_SAMPLE_RATE_HZ = 10_000.0
+"""Sample rate of the synthetic noisy pulse (a typical crash-test record) [Hz]."""
+NOISE_RMS_FRACTION = 0.2
+"""White-noise RMS of the synthetic noisy pulse, as a fraction of its peak."""
+
+
+def noisy_triangle_pulse(
+    sink_rate: float,
+    peak: float,
+    dt: float,
+    rms_fraction: float = NOISE_RMS_FRACTION,
+    seed: int = 0,
+    cfc: float | None = PULSE_CFC,
+) -> TabulatedPulse:
+    """A triangular pulse (``sink_rate`` [m/s], ``peak`` [m/s^2]) sampled at 10 kHz with
+    white noise of ``rms_fraction`` x peak (seeded), then read as a pulse file is:
+    CFC-filtered (default CFC 60) and resampled onto ``dt`` [s]."""
+    duration = 2.0 * sink_rate / peak
+    t = np.arange(-0.01, duration + 0.05, 1.0 / NOISE_SAMPLE_RATE_HZ)
+    rng = np.random.default_rng(seed)
+    a = triangular_pulse_acceleration(t, peak, duration) + rng.normal(
+        0.0, rms_fraction * peak, t.size
+    )
+    if cfc is not None:
+        a = cfc_filter(a, NOISE_SAMPLE_RATE_HZ, cfc)
+    return TabulatedPulse(t, a, dt)
