@@ -36,6 +36,7 @@ import time
 from dataclasses import replace
 
 import numpy as np
+from scipy.optimize import minimize
 
 from seatmj import sh60
 from seatmj import vibration_study as vs
@@ -107,8 +108,6 @@ def fit(p, evaluations: int, sigma) -> tuple:
     """Nelder-Mead on the weighted sum of squared residuals, in units of each
     parameter's sensitivity step (``STEPS``), clipped to its search range.
     (The response is too nonlinear in the friction for Gauss-Newton steps.)"""
-    from scipy.optimize import minimize
-
     lo = np.array([sh60.PARAMETERS[n].range[0] for n in FIT])
     hi = np.array([sh60.PARAMETERS[n].range[1] for n in FIT])
     x0 = np.array([getattr(p, n) for n in FIT])

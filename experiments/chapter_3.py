@@ -27,8 +27,10 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 from _common import parser
+from scipy.signal import butter, sosfiltfilt
 
 from seatmj import kernel, published
+from seatmj.controllers import Vlea
 from seatmj.crash import (
     PERTURBATIONS,
     PULSE_VARIANTS,
@@ -42,8 +44,10 @@ from seatmj.crash import (
 )
 from seatmj.damper import MREA
 from seatmj.io import prepare_output_dir, save_figure, write_json
+from seatmj.occupants import CUSHION_N_PER_M
 from seatmj.plotting import plot_drops, plot_load_stroke
 from seatmj.progress import Progress
+from seatmj.units import G
 
 OCCUPANTS = ("5f", "50m", "95m")
 PULSES = ("severe", "medium", "minor")
@@ -111,10 +115,6 @@ def published_note(case, results) -> tuple[str, str]:
 
 def investigate_vlea_lumbar() -> dict[str, float]:
     """Readings that might reconcile the published VLEA lumbar loads (95th male: 7,570 N)."""
-    from scipy.signal import butter, sosfiltfilt
-
-    from seatmj.controllers import Vlea
-    from seatmj.units import G
 
     def drop(seat):
         return run_crash(
@@ -148,9 +148,6 @@ def investigate_vlea_lumbar() -> dict[str, float]:
 def cushion_sensitivity() -> dict[str, dict]:
     """VLEA, severe pulse: peak lumbar load and load factor over the cushion's stiffness
     and damping, with the equipment (seatmj's default) and bare (Table 1.1 masses)."""
-    from seatmj.controllers import Vlea
-    from seatmj.occupants import CUSHION_N_PER_M
-
     out = {}
     for equipment in (True, False):
         for ks in CUSHION_K_SCALES:

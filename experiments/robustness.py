@@ -31,7 +31,7 @@ from _common import parser
 
 from seatmj.crash import CrashJob, run_crash_job
 from seatmj.faults import Fault
-from seatmj.io import prepare_output_dir, save_figure, write_json
+from seatmj.io import atomic_write, prepare_output_dir, save_figure, write_json
 from seatmj.metrics import reduction
 from seatmj.published import ROTOR_1P_HZ, ROTOR_4P_HZ
 from seatmj.runners import SweepJob, build_controller, build_damper, build_plant, run_sweep_job
@@ -350,8 +350,6 @@ def main() -> int:
     fig.tight_layout()
     save_figure(fig, out / "robustness_transmissibility.png")
     plt.close(fig)
-    from seatmj.io import atomic_write
-
     atomic_write(out / "robustness.md", lambda p: p.write_text(text))
     write_json(out / "robustness.json", res)
     print(
