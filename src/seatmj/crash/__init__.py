@@ -35,6 +35,8 @@ from .pulses import (
     NOISE_SAMPLE_RATE_HZ,
     PULSES,
     SHAPES,
+    check_pulse_name,
+    check_shape,
     crash_pulse,
     make_pulse,
     noisy_triangle_pulse,
@@ -57,6 +59,7 @@ from .seats import (
     OCCUPANT_MODELS,
     EndStop,
     MreaSeat,
+    check_occupant_model,
     sh60_crash_plant,
 )
 from .summary import (
@@ -102,6 +105,9 @@ __all__ = [
     "PulseSummary",
     "RobustnessCase",
     "build_crash_controller",
+    "check_occupant_model",
+    "check_pulse_name",
+    "check_shape",
     "crash_config",
     "crash_pulse",
     "crash_series",

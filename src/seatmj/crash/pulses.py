@@ -66,11 +66,22 @@ def crash_pulse(name: str) -> TriangularPulse:
     attitude: the MREA seat's equations carry no gravity and the SH-60 seats keep
     1 g along the stroke (cos 30 deg g in the test).
     """
-    try:
-        sink, peak_g = PULSES[name]
-    except KeyError:
-        raise ParameterError(f"unknown pulse {name!r}; choose one of {', '.join(PULSES)}") from None
+    sink, peak_g = PULSES[check_pulse_name(name)]
     return TriangularPulse(sink, peak_g * G)
+
+
+def check_pulse_name(name: str) -> str:
+    """``name`` if it is a preset pulse (``PULSES``), else a clear error."""
+    if name not in PULSES:
+        raise ParameterError(f"unknown pulse {name!r}; choose one of {', '.join(PULSES)}")
+    return name
+
+
+def check_shape(shape: str) -> str:
+    """``shape`` if it is a user pulse's shape (``SHAPES``), else a clear error."""
+    if shape not in SHAPES:
+        raise ParameterError(f"unknown pulse shape {shape!r}; choose one of {', '.join(SHAPES)}")
+    return shape
 
 
 MAX_PULSE_S = 2.0
@@ -141,13 +152,12 @@ def make_pulse(job: CrashJob, dt: float):
 def shaped_pulse(shape: str, sink_rate: float, peak: float, dt: float):
     """A pulse of ``shape`` (``SHAPES``) stopping ``sink_rate`` [m/s] at peak ``peak``
     [m/s^2]; the sampled shapes are sampled every ``dt`` [s]."""
+    check_shape(shape)
     if shape == "triangle":
         return TriangularPulse(sink_rate, peak)
     if shape == "half-sine":
         return HalfSinePulse(sink_rate, peak, dt)
-    if shape == "trapezoid":
-        return TrapezoidalPulse(sink_rate, peak, dt)
-    raise ParameterError(f"unknown pulse shape {shape!r}; choose one of {', '.join(SHAPES)}")
+    return TrapezoidalPulse(sink_rate, peak, dt)
 
 
 NOISE_SAMPLE_RATE_HZ = 10_000.0

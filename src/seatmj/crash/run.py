@@ -22,8 +22,8 @@ from ..sensors import sensor_model
 from ..simulation import Simulation, Trace
 from ..units import N_S_PER_MM, G
 from .laws import build_crash_controller
-from .pulses import MAX_PULSE_S, PULSES, SHAPES, crash_pulse, make_pulse
-from .seats import AVAILABLE_STROKE_M, OCCUPANT_MODELS, MreaSeat, sh60_crash_plant
+from .pulses import MAX_PULSE_S, check_pulse_name, check_shape, crash_pulse, make_pulse
+from .seats import AVAILABLE_STROKE_M, MreaSeat, check_occupant_model, sh60_crash_plant
 from .summary import CrashResult, crash_series, summarize
 
 
@@ -220,11 +220,7 @@ class CrashJob:
         if self.seat not in SEATS:
             raise ParameterError(f"unknown seat {self.seat!r}; choose one of {', '.join(SEATS)}")
         get_occupant(self.occupant)
-        model = self.occupant_model or ("biodynamic" if self.seat == "mrea" else "lumped")
-        if model not in OCCUPANT_MODELS:
-            raise ParameterError(
-                f"unknown occupant model {model!r}; choose one of {', '.join(OCCUPANT_MODELS)}"
-            )
+        check_occupant_model(self.model)
         sources = sum(x is not None for x in (self.pulse, self.pulse_file)) + (
             self.sink_rate is not None or self.peak_g is not None
         )
@@ -232,8 +228,8 @@ class CrashJob:
             raise ParameterError(
                 "give exactly one pulse: a preset, --sink-rate with --peak-g, or --pulse-file"
             )
-        if self.pulse is not None and self.pulse not in PULSES:
-            raise ParameterError(f"unknown pulse {self.pulse!r}; choose one of {', '.join(PULSES)}")
+        if self.pulse is not None:
+            check_pulse_name(self.pulse)
         if (self.sink_rate is None) != (self.peak_g is None):
             raise ParameterError("a user pulse needs both --sink-rate and --peak-g")
         if self.sink_rate is not None and not self.sink_rate > 0:
@@ -241,10 +237,7 @@ class CrashJob:
         if self.peak_g is not None and not self.peak_g > 0:
             raise ParameterError(f"pulse peak must be positive, got {self.peak_g} g")
         if self.shape is not None:
-            if self.shape not in SHAPES:
-                raise ParameterError(
-                    f"unknown pulse shape {self.shape!r}; choose one of {', '.join(SHAPES)}"
-                )
+            check_shape(self.shape)
             if self.sink_rate is None:
                 raise ParameterError("--shape applies to a --sink-rate/--peak-g pulse only")
         if self.pulse_cfc is not None and not self.pulse_cfc > 0:

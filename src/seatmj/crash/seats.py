@@ -65,6 +65,15 @@ summary says ``end_stop_exhausted`` and gives no load factor)."""
 OCCUPANT_MODELS = ("biodynamic", "lumped")
 
 
+def check_occupant_model(name: str) -> str:
+    """``name`` if it is an occupant model (``OCCUPANT_MODELS``), else a clear error."""
+    if name not in OCCUPANT_MODELS:
+        raise ParameterError(
+            f"unknown occupant model {name!r}; choose one of {', '.join(OCCUPANT_MODELS)}"
+        )
+    return name
+
+
 @dataclass(frozen=True)
 class MreaSeat:
     """The MREA crash seat of Chapter 3.
@@ -97,10 +106,7 @@ class MreaSeat:
     def __post_init__(self) -> None:
         get_occupant(self.occupant)
         _ = self.body  # validates the cushion
-        if self.occupant_model not in OCCUPANT_MODELS:
-            raise ParameterError(
-                f"unknown occupant model {self.occupant_model!r}; choose one of {', '.join(OCCUPANT_MODELS)}"
-            )
+        check_occupant_model(self.occupant_model)
         if not self.stroke_m > 0:
             raise ParameterError(f"available stroke must be positive, got {self.stroke_m} m")
         if not self.timestep_s > 0:
@@ -228,10 +234,7 @@ def sh60_crash_plant(
     gravity-free crash equations (tests).  The FLEA's stroke ends on the Eq. 1.15
     buffer (:class:`EndStop`), its rigid limit moved ``END_STOP_BACKUP_M`` beyond.
     """
-    if occupant_model not in OCCUPANT_MODELS:
-        raise ParameterError(
-            f"unknown occupant model {occupant_model!r}; choose one of {', '.join(OCCUPANT_MODELS)}"
-        )
+    check_occupant_model(occupant_model)
     # issue 9: the rollers' Coulomb friction is a vibration-calibrated effective
     # coefficient; under crash loads it would add ~2 kN to the FLEA-dof reading
     # (qfrc_constraint) and is not validated there, so crash plants keep
