@@ -22,6 +22,7 @@ from seatmj import io, plotting
 from seatmj.controllers import Passive, Vlea
 from seatmj.crash import CrashSummary, MreaSeat, crash_pulse, run_crash
 from seatmj.damper import MREA
+from seatmj.runners import SweepJob, run_sweep_job
 
 JSON_KEYS = (
     # the crash.json keys of the summary, in their order (the contract before the
@@ -151,3 +152,19 @@ assert matplotlib.rcParams._get_backend_or_none() == before, "a writer selected 
     assert proc.returncode == 0, proc.stderr
     assert (tmp_path / "c" / "crash.png").stat().st_size > 1000
     assert (tmp_path / "s" / "sweep.png").stat().st_size > 1000
+
+
+def test_the_sweep_plot_draws_on_given_axes_and_its_file_is_the_same_figure(tmp_path):
+    """plot_sweep returns the axes it is given; sweep.png is that plot on a bare Figure
+    (same lines, same title)."""
+    result = run_sweep_job(SweepJob(seat="sdof", frequencies_hz=(8.0, 17.2)))
+    fig = Figure()
+    ax = fig.subplots()
+    assert plotting.plot_sweep(result, ax=ax) is ax
+    drawn = plotting.sweep_figure(result).axes[0]
+    assert drawn.get_title() == ax.get_title() and "sdof seat" in ax.get_title()
+    for a, b in zip(drawn.lines, ax.lines, strict=True):
+        np.testing.assert_array_equal(a.get_xydata(), b.get_xydata())
+    np.testing.assert_array_equal(
+        ax.lines[0].get_ydata(), result.transmissibility[ax.lines[0].get_label()]
+    )
