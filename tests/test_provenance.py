@@ -180,7 +180,7 @@ def test_mrea_file_masses_equal_table_1_1_and_the_seat():
 def test_duplicates_agree_with_their_home():
     """Each pair below is one number written twice today; the second should import
     the first.  Until then this test fails if they drift."""
-    # 292 mm: crash.py keeps its own constant; the CLI and the MJCF take seatmj.hardware's
+    # 292 mm: seatmj.hardware's, re-exported by seatmj.crash
     assert crash.AVAILABLE_STROKE_M == hardware.AVAILABLE_STROKE_M
     assert crash.MreaSeat().stroke_m == hardware.AVAILABLE_STROKE_M
     # 14.5 g: the FLEA load is the VLEA's (controllers.ALPHA_VLEA is the home)

@@ -10,15 +10,13 @@ import numpy as np
 
 from .. import kernel
 from ..errors import ParameterError
+from ..hardware import AVAILABLE_STROKE_M
 from ..kernel import KernelPorts
 from ..models import Channel, Plant, compile_spec, load_spec, model_file
 from ..occupants import CUSHION_N_PER_M, CUSHION_N_S_PER_M, SEAT_STROKING_MASS_KG, get_occupant
 from ..sh60 import CALIBRATED, SH60Seat, frictionless, static_equilibrium
 from ..units import MM
 from .occupant import HELMET_KG, TORSO_EQUIPMENT_KG, BiodynamicOccupant
-
-AVAILABLE_STROKE_M = 292 * MM
-"""Available crash stroke of the SH-60 seat: 11.5 in [m] (docs/physics.md 1)."""
 
 
 @dataclass(frozen=True)
