@@ -88,8 +88,8 @@ def test_user_load_law_reproduces_the_built_in_constant_yield(tmp_path, occupant
         if name in a.series:
             scale = np.max(np.abs(a.series[name]))
             np.testing.assert_allclose(b.series[name], a.series[name], rtol=1e-9, atol=1e-9 * scale)
-    assert a.summary["stroke_used_m"] > 0.01  # the seat stroked
-    assert b.summary["stroke_used_m"] == pytest.approx(a.summary["stroke_used_m"], rel=1e-9)
+    assert a.summary.stroke_used_m > 0.01  # the seat stroked
+    assert b.summary.stroke_used_m == pytest.approx(a.summary.stroke_used_m, rel=1e-9)
 
 
 def test_compiled_user_law_equals_its_python_function(tmp_path):
