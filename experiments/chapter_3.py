@@ -30,7 +30,6 @@ from _common import parser
 from scipy.signal import butter, sosfiltfilt
 
 from seatmj import kernel, published
-from seatmj.controllers import Vlea
 from seatmj.crash import (
     PERTURBATIONS,
     PULSE_VARIANTS,
@@ -44,6 +43,7 @@ from seatmj.crash import (
 )
 from seatmj.damper import MREA
 from seatmj.io import prepare_output_dir, save_figure, write_json
+from seatmj.laws import ALPHA_VLEA, Vlea
 from seatmj.occupants import CUSHION_N_PER_M
 from seatmj.plotting import plot_drops, plot_load_stroke
 from seatmj.progress import Progress
@@ -132,7 +132,7 @@ def investigate_vlea_lumbar() -> dict[str, float]:
     out = {
         "as given (K3 + C3 element force)": float(s["lumbar_load_n"].max()),
         "CFC 600 filtered": float(filtered.max()),
-        "quasi-static bound: upper body x 14.5 g": upper * 14.5 * G,
+        "quasi-static bound: upper body x 14.5 g": upper * ALPHA_VLEA * G,
         "published": published.VLEA_PEAK_LUMBAR_N["95m"],
     }
     # without the 11 kg torso equipment and the helmet (Table 1.1's masses alone)

@@ -17,6 +17,7 @@ from numba import carray, njit
 from .errors import ParameterError
 from .kernel.intrinsics import as_f64_ptr
 from .kernel.userdata import FIELDS, LAYOUT_KEY, Slot, register_layout_reader
+from .published import ROTOR_1P_HZ, ROTOR_4P_HZ, ROTOR_8P_HZ
 from .units import G
 
 
@@ -592,7 +593,11 @@ def cockpit_preset(name: str, seed: int = 0) -> CockpitSpectrum:
     if name != "sh60-illustrative":
         raise ParameterError(f"unknown cockpit preset {name!r}; choose sh60-illustrative")
     # rotor harmonics (docs/physics.md 4: 1P 4.3 Hz, 4 blades): ILLUSTRATIVE amplitudes
-    harmonics = (Harmonic(4.3, 0.02 * G), Harmonic(17.2, 0.15 * G), Harmonic(34.4, 0.04 * G))
+    harmonics = (
+        Harmonic(ROTOR_1P_HZ, 0.02 * G),
+        Harmonic(ROTOR_4P_HZ, 0.15 * G),
+        Harmonic(ROTOR_8P_HZ, 0.04 * G),
+    )
     return CockpitSpectrum.flat_band(
         2e-5 * G * G, (1.0, 80.0), harmonics=harmonics, seed=seed, name=name
     )

@@ -1,7 +1,8 @@
 """Crash drops, grouped by concern.
 
 - :mod:`.pulses`: the preset pulses, a user's shaped pulse, a pulse CSV, a noisy pulse.
-- :mod:`.occupant`: the Table 1.1 biodynamic occupant and its interface force.
+- the Table 1.1 biodynamic occupant and its interface force are in
+  :mod:`seatmj.biodynamic`, beside its compiled forces (re-exported here).
 - :mod:`.seats`: the MREA seat, the SH-60 seats set up for a drop, the end stop.
 - :mod:`.laws`: the crash laws by name for a seat.
 - :mod:`.summary`: a drop's results (series, the typed :class:`CrashSummary`).
@@ -13,18 +14,18 @@ Plots are in :mod:`seatmj.plotting` (:func:`~seatmj.plotting.plot_crash`), the
 writer in :mod:`seatmj.io` (:func:`~seatmj.io.write_crash`).
 """
 
-from .laws import (
-    CONSTANT_YIELD_N,
-    STROKE_TARGET_FRACTION,
-    build_crash_controller,
-    stroke_target_for,
-)
-from .occupant import (
+from ..biodynamic import (
     HELMET_KG,
     TABLE_1_1_BODY_MASS_KG,
     TORSO_EQUIPMENT_KG,
     BiodynamicOccupant,
     interface_force_n,
+)
+from .laws import (
+    CONSTANT_YIELD_N,
+    STROKE_TARGET_FRACTION,
+    build_crash_controller,
+    stroke_target_for,
 )
 from .pulses import (
     FAR_TEST1_DELTA_V_M_S,

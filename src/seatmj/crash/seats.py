@@ -9,6 +9,7 @@ import mujoco
 import numpy as np
 
 from .. import kernel
+from ..biodynamic import HELMET_KG, TORSO_EQUIPMENT_KG, BiodynamicOccupant
 from ..errors import ParameterError
 from ..hardware import AVAILABLE_STROKE_M
 from ..kernel import KernelPorts
@@ -16,7 +17,6 @@ from ..models import Channel, Plant, compile_spec, load_spec, model_file
 from ..occupants import CUSHION_N_PER_M, CUSHION_N_S_PER_M, SEAT_STROKING_MASS_KG, get_occupant
 from ..sh60 import CALIBRATED, SH60Seat, frictionless, static_equilibrium
 from ..units import MM
-from .occupant import HELMET_KG, TORSO_EQUIPMENT_KG, BiodynamicOccupant
 
 
 @dataclass(frozen=True)

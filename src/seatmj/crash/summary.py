@@ -8,12 +8,12 @@ from dataclasses import asdict, dataclass, field, fields, replace
 import numpy as np
 
 from .. import kernel
+from ..biodynamic import interface_force_n
 from ..controllers import ALPHA_VLEA, Controller
 from ..criteria import dri, far_lumbar_pass
 from ..models import Plant
 from ..simulation import Trace
 from ..units import G
-from .occupant import interface_force_n
 from .seats import HANDOVER_TOLERANCE_M
 
 
