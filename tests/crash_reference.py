@@ -1,6 +1,6 @@
 """An independent scipy integration of the biodynamic crash model (Eqs. 1.5-1.15).
 
-Written from seat-physics.md 5 (Eqs. 1.5-1.15, Table 1.1) in absolute
+Written from docs/physics.md 5 (Eqs. 1.5-1.15, Table 1.1) in absolute
 coordinates with the floor's own motion z0(t), independently of seatmj's
 floor-frame kernel, and integrated by scipy (LSODA) at tight tolerances.
 Shared by tests/test_crash.py (agreement: lumbar within 1 %, stroke within

@@ -45,11 +45,11 @@ stays the reference integration's (tests/test_sdof_reference.py).
 
 FRICTION_SOLIMP = (0.9999, 0.9999, 0.001, 0.5, 2.0)
 """``solimpfriction`` of the seat's Coulomb friction: impedance 0.9999, so the
-constraint is nearly rigid below the friction force (mujoco-notes.md, "FLEA as
-constant-force stroking": plateau exactly at the set force)."""
+constraint is nearly rigid below the friction force (docs/numerics.md 3:
+plateau exactly at the set force)."""
 FRICTION_TIMECONST_STEPS = 2.0
 """``solreffriction`` time constant of the seat's friction in timesteps: 2 dt,
-the stiffest MuJoCo accepts (mujoco-notes.md)."""
+the stiffest MuJoCo accepts (docs/numerics.md 3)."""
 
 
 def with_coulomb_friction(model: mujoco.MjModel, dof: int, friction_n: float) -> mujoco.MjModel:
