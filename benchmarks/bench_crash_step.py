@@ -14,9 +14,9 @@ from __future__ import annotations
 from bench_seats import per_step
 
 from seatmj import kernel
-from seatmj.controllers import Vlea
 from seatmj.crash import MreaSeat, crash_pulse, stroke_target_for
 from seatmj.damper import MREA
+from seatmj.laws import Vlea
 
 
 def main() -> None:

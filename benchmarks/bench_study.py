@@ -26,9 +26,9 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))  # tests.test_crash holds the scipy reference
 
 from seatmj import study  # noqa: E402
-from seatmj.controllers import Vlea  # noqa: E402
 from seatmj.crash import MreaSeat, crash_pulse  # noqa: E402
 from seatmj.damper import MREA  # noqa: E402
+from seatmj.laws import Vlea  # noqa: E402
 from seatmj.units import N_S_PER_MM  # noqa: E402
 
 STUDY = {

@@ -22,11 +22,11 @@ import numpy as np
 from _common import parser
 
 from seatmj import kernel
-from seatmj.controllers import FieldOff
 from seatmj.crash import crash_pulse, run_crash, sh60_crash_plant
 from seatmj.damper import MRDamper
 from seatmj.excitation import TabulatedPulse
 from seatmj.io import prepare_output_dir, save_figure, write_json
+from seatmj.laws import FieldOff
 from seatmj.plotting import plot_drops
 from seatmj.units import G
 

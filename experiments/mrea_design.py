@@ -36,9 +36,9 @@ import numpy as np
 from _common import parser
 
 from seatmj import study
-from seatmj.controllers import ALPHA_VLEA
 from seatmj.crash import MreaSeat
 from seatmj.io import atomic_write, prepare_output_dir, save_figure, write_json
+from seatmj.laws import ALPHA_VLEA
 from seatmj.occupants import CUSHION_N_PER_M, CUSHION_N_S_PER_M
 from seatmj.progress import Progress
 from seatmj.units import G

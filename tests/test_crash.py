@@ -14,7 +14,6 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from seatmj.controllers import Cla, ConstantYield, Passive, StrokeTarget, Vlea, Vpea
 from seatmj.crash import (
     PULSES,
     CrashJob,
@@ -30,7 +29,7 @@ from seatmj.crash import (
 from seatmj.damper import MREA
 from seatmj.errors import ParameterError
 from seatmj.excitation import TabulatedPulse, TriangularPulse
-from seatmj.laws import stroke_target
+from seatmj.laws import Cla, ConstantYield, Passive, StrokeTarget, Vlea, Vpea, stroke_target
 from seatmj.units import G
 
 from .crash_reference import biodynamic_reference
@@ -255,8 +254,8 @@ def test_spring_cap_bottoms_at_2g_quasi_static():
     plant = sh60_crash_plant("retrofit", "50m")
     t = np.array([0.0, 3.0])
     ramp = TabulatedPulse(t, np.array([0.0, 4.0 * G]), plant.model.opt.timestep)
-    from seatmj.controllers import FieldOff
     from seatmj.damper import MRDamper
+    from seatmj.laws import FieldOff
 
     r = run_crash(plant, ramp, FieldOff(), MRDamper(), settle_s=0.0, max_extra_s=0.0)
     assert r.summary.handover_floor_accel_g == pytest.approx(2.0, rel=0.10)
@@ -264,8 +263,8 @@ def test_spring_cap_bottoms_at_2g_quasi_static():
 
 def test_unmodified_seat_strokes_at_the_flea_load():
     """Below bottoming the FLEA strokes at its set load: 14.5 g of 80.0 kg (1 %)."""
-    from seatmj.controllers import FieldOff
     from seatmj.damper import MRDamper
+    from seatmj.laws import FieldOff
 
     plant = sh60_crash_plant("unmodified", "50m")
     r = run_crash(plant, crash_pulse("minor"), FieldOff(), MRDamper())
@@ -582,8 +581,8 @@ def lumped_flea_stroke(occupant, pulse, t0=0.0, v0=0.0):
 
 
 def _sh60_drop(variant, occupant, pulse_name):
-    from seatmj.controllers import FieldOff
     from seatmj.damper import MRDamper
+    from seatmj.laws import FieldOff
 
     plant = sh60_crash_plant(variant, occupant)
     return run_crash(plant, crash_pulse(pulse_name), FieldOff(), MRDamper()).summary
@@ -656,8 +655,8 @@ def test_sh60_seat_with_the_biodynamic_occupant_matches_the_chain_reference():
     from dataclasses import replace as dc_replace
 
     from seatmj import sh60
-    from seatmj.controllers import FieldOff
     from seatmj.damper import MRDamper
+    from seatmj.laws import FieldOff
     from seatmj.occupants import get_occupant
 
     stiff = dc_replace(
@@ -718,8 +717,8 @@ def _sh60_severe(variant, occupant, timestep_s, occupant_model="lumped"):
     from dataclasses import replace as dc_replace
 
     from seatmj import sh60
-    from seatmj.controllers import FieldOff
     from seatmj.damper import MRDamper
+    from seatmj.laws import FieldOff
 
     params = dc_replace(sh60.CALIBRATED, timestep_s=timestep_s)
     plant = sh60_crash_plant(variant, occupant, occupant_model=occupant_model, params=params)
@@ -837,8 +836,8 @@ def test_a_seat_through_the_buffer_reports_no_load_factor():
     """A pulse far beyond any preset (20 m/s, 100 g) drives the unmodified seat through
     the buffer to the rigid limit 0.1 m beyond the stroke: the summary says so and
     gives no load factor or injury risk (an impulse is not a load)."""
-    from seatmj.controllers import FieldOff
     from seatmj.damper import MRDamper
+    from seatmj.laws import FieldOff
 
     plant = sh60_crash_plant("unmodified", "95m")
     s = run_crash(plant, TriangularPulse(20.0, 100.0 * G), FieldOff(), MRDamper()).summary

@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 
 from seatmj import kernel
-from seatmj.controllers import FieldOff, Skyhook
 from seatmj.damper import MRDamper, current_for_force, lag_coefficient
 from seatmj.errors import ParameterError
 from seatmj.excitation import NoExcitation
+from seatmj.laws import FieldOff, Skyhook
 from seatmj.units import N_S_PER_MM
 
 

@@ -9,7 +9,6 @@ import numpy as np
 import pytest
 from scipy.signal import chirp
 
-from seatmj.controllers import FieldOff
 from seatmj.damper import MRDamper
 from seatmj.errors import ParameterError
 from seatmj.excitation import (
@@ -21,6 +20,7 @@ from seatmj.excitation import (
     sine_acceleration,
     sine_velocity,
 )
+from seatmj.laws import FieldOff
 from seatmj.models import SdofSeat, load_spec, model_file
 from seatmj.simulation import Simulation
 

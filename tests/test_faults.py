@@ -10,18 +10,6 @@ import numpy as np
 import pytest
 
 from seatmj import cli
-from seatmj.controllers import (
-    Cla,
-    ConstantCurrent,
-    ConstantYield,
-    FieldOff,
-    Groundhook,
-    Passive,
-    Skyhook,
-    StrokeTarget,
-    Vlea,
-    Vpea,
-)
 from seatmj.crash import MreaSeat, build_crash_controller, crash_pulse, run_crash
 from seatmj.damper import MREA, MRDamper
 from seatmj.errors import ParameterError
@@ -35,6 +23,18 @@ from seatmj.faults import (
     Fault,
     parse_faults,
     safe_yield_n,
+)
+from seatmj.laws import (
+    Cla,
+    ConstantCurrent,
+    ConstantYield,
+    FieldOff,
+    Groundhook,
+    Passive,
+    Skyhook,
+    StrokeTarget,
+    Vlea,
+    Vpea,
 )
 from seatmj.sensors import REALISTIC
 from seatmj.simulation import Simulation

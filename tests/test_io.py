@@ -19,9 +19,9 @@ import pytest
 from matplotlib.figure import Figure
 
 from seatmj import io, plotting
-from seatmj.controllers import Passive, Vlea
 from seatmj.crash import CrashSummary, MreaSeat, crash_pulse, run_crash
 from seatmj.damper import MREA
+from seatmj.laws import Passive, Vlea
 from seatmj.runners import SweepJob, run_sweep_job
 
 JSON_KEYS = (

@@ -6,9 +6,9 @@ import mujoco
 import numpy as np
 import pytest
 
-from seatmj.controllers import FieldOff
 from seatmj.errors import ModelFileError, ParameterError
 from seatmj.excitation import Sine
+from seatmj.laws import FieldOff
 from seatmj.models import SdofSeat, load_spec, mjcf_dir, model_file
 from seatmj.simulation import Simulation
 

@@ -9,7 +9,7 @@ import importlib
 import numpy as np
 import pytest
 
-from seatmj import controllers, crash, hardware, models, occupants, provenance, sh60
+from seatmj import crash, hardware, laws, models, occupants, provenance, sh60
 from seatmj.cli import build_parser
 from seatmj.errors import ParameterError
 from seatmj.models import SdofSeat, load_spec, model_file
@@ -183,10 +183,10 @@ def test_duplicates_agree_with_their_home():
     # 292 mm: seatmj.hardware's, re-exported by seatmj.crash
     assert crash.AVAILABLE_STROKE_M == hardware.AVAILABLE_STROKE_M
     assert crash.MreaSeat().stroke_m == hardware.AVAILABLE_STROKE_M
-    # 14.5 g: the FLEA load is the VLEA's (controllers.ALPHA_VLEA is the home)
-    assert sh60.VLEA_LOAD_FACTOR is controllers.ALPHA_VLEA
-    # 5.9 kN: crash.CONSTANT_YIELD_N and controllers.ConstantYield's default
-    assert crash.CONSTANT_YIELD_N == controllers.ConstantYield().yield_n
+    # 14.5 g: the FLEA load is the VLEA's (seatmj.laws.ALPHA_VLEA is the home)
+    assert sh60.VLEA_LOAD_FACTOR is laws.ALPHA_VLEA
+    # 5.9 kN: crash.CONSTANT_YIELD_N and seatmj.laws.ConstantYield's default
+    assert crash.CONSTANT_YIELD_N == laws.ConstantYield().yield_n
     # 70 N/mm: one home for the SDOF seat, the multibody seat and the runners
     assert (
         models.SUSPENSION_STIFFNESS_N_PER_M

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from seatmj.controllers import FieldOff
+from seatmj.laws import FieldOff
 from seatmj.metrics import sdof_transmissibility
 from seatmj.models import SdofSeat
 from seatmj.runners import SweepJob, build_damper, run_sweep_job

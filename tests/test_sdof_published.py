@@ -14,8 +14,8 @@ import math
 import pytest
 
 from seatmj import published
-from seatmj.controllers import Skyhook
 from seatmj.damper import MRDamper
+from seatmj.laws import Skyhook
 from seatmj.metrics import sdof_peak_transmissibility
 from seatmj.models import SdofSeat
 from seatmj.sdof_studies import peak_transmissibility, reduction_at_4p
@@ -62,7 +62,7 @@ def test_piston_velocity_at_resonance(sdof_95m):
     plant = sdof_95m
     m, k = plant.supported_mass_kg, plant.stiffness_n_per_m
     damper = MRDamper().with_off_state(2 * 0.15 * math.sqrt(k * m), 0.0)
-    from seatmj.controllers import FieldOff
+    from seatmj.laws import FieldOff
 
     f_n = math.sqrt(k / m) / (2 * math.pi)
     point = measure_point(plant, f_n, A_02G, FieldOff(), damper)

@@ -19,8 +19,8 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from seatmj.controllers import FieldOff, Skyhook
 from seatmj.damper import MRDamper
+from seatmj.laws import FieldOff, Skyhook
 from seatmj.metrics import single_bin_dft
 from seatmj.simulation import FRICTION_WIDTH_M_PER_S
 from seatmj.sweep import measure_point

@@ -10,11 +10,11 @@ import numpy as np
 import pytest
 
 from seatmj import kernel
-from seatmj.controllers import ConstantCurrent, FieldOff
 from seatmj.crash import MreaSeat, build_crash_controller, crash_pulse
 from seatmj.damper import MREA, MRDamper
 from seatmj.errors import ParameterError
 from seatmj.excitation import NoExcitation, Sine
+from seatmj.laws import ConstantCurrent, FieldOff
 from seatmj.runners import build_controller
 from seatmj.sensors import REALISTIC, SensorModel, ideal_limit
 from seatmj.simulation import Simulation

@@ -291,9 +291,9 @@ def test_case_id_is_canonical():
 def test_study_inputs_reach_the_physics(inputs):
     """A case's Cp and body mass give the drop that tests/test_crash.py's independent
     scipy integration of Eqs. 1.5-1.15 gives for them (stroke within 1 mm, lumbar 1 %)."""
-    from seatmj.controllers import Passive, Vlea
     from seatmj.crash import MreaSeat, crash_pulse
     from seatmj.damper import MREA
+    from seatmj.laws import Passive, Vlea
     from tests.test_crash import biodynamic_reference
 
     record = study.run_case("crash", "x", inputs)

@@ -169,8 +169,8 @@ def test_2_sliding_friction_is_ideal_coulomb(zeta, monkeypatch):
     at 0.1, 0.05 and 0.025 ms."""
     import math
 
-    from seatmj.controllers import FieldOff
     from seatmj.damper import MRDamper
+    from seatmj.laws import FieldOff
     from seatmj.models import SdofSeat
     from seatmj.sweep import measure_point
 

@@ -23,12 +23,12 @@ from mujoco import rollout
 
 from . import kernel
 from .callback import installed
-from .controllers import Controller, FieldOff
 from .damper import MRDamper
 from .errors import ParameterError, SimulationError
 from .excitation import NoExcitation
 from .faults import encode as fault_encode
 from .faults import fault_report
+from .laws import Controller, FieldOff
 from .models import Plant
 from .sensors import IDEAL
 
@@ -124,7 +124,7 @@ class Simulation:
     Args:
         plant: the compiled seat.
         excitation: floor motion (``seatmj.excitation``).
-        controller: control law (``seatmj.controllers``).
+        controller: control law (``seatmj.laws``).
         damper: MR damper parameters.
         friction_n: Coulomb friction force of the whole seat [N] (>= 0), on the
             plant's friction dof as MuJoCo's implicit friction constraint.

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from .. import laws
-from ..controllers import Controller, StrokeTarget
+from ..laws import Controller, StrokeTarget
 from .seats import MreaSeat
 
 # --- crash controllers by name ----------------------------------------------------

@@ -5,9 +5,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 
-from ..controllers import Passive
 from ..damper import MREA
 from ..errors import ParameterError
+from ..laws import Passive
 from ..units import G
 from .laws import stroke_target_for
 from .pulses import PULSES, noisy_triangle_pulse, shaped_pulse

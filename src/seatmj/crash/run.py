@@ -10,12 +10,12 @@ import numpy as np
 from scipy.optimize import brentq
 
 from .. import laws
-from ..controllers import CRASH_CONTROLLERS, VIBRATION_CONTROLLERS, Cla, Controller, FieldOff
 from ..criteria import PULSE_CFC
 from ..damper import MREA, MRDamper
 from ..errors import ParameterError, SeatmjError
 from ..excitation import TriangularPulse
 from ..faults import check_faults
+from ..laws import CRASH, VIBRATION, Cla, Controller, FieldOff, names
 from ..models import Plant
 from ..occupants import CUSHION_N_PER_M, CUSHION_N_S_PER_M, get_occupant
 from ..runners import build_controller
@@ -154,7 +154,7 @@ class CrashJob:
 
     Attributes:
         seat: ``mrea``, ``retrofit`` or ``unmodified``.
-        control: crash law for the MREA (``CRASH_CONTROLLERS``), or a vibration
+        control: crash law for the MREA (``seatmj.laws.names(CRASH)``), or a vibration
             law for the retrofit's MR damper (``off`` default); none for the
             unmodified seat.
         occupant: occupant preset.
@@ -256,13 +256,13 @@ class CrashJob:
             raise ParameterError(
                 "--control-param applies only to a user's law (--control path/to/file.py:function)"
             )
-        elif self.seat == "mrea" and self.control not in (None, *CRASH_CONTROLLERS):
+        elif self.seat == "mrea" and self.control not in (None, *names(CRASH)):
             raise ParameterError(
-                f"unknown crash control {self.control!r}; choose one of {', '.join(CRASH_CONTROLLERS)}"
+                f"unknown crash control {self.control!r}; choose one of {', '.join(names(CRASH))}"
             )
-        elif self.seat == "retrofit" and self.control not in (None, *VIBRATION_CONTROLLERS):
+        elif self.seat == "retrofit" and self.control not in (None, *names(VIBRATION)):
             raise ParameterError(
-                f"the retrofit's MR damper takes {', '.join(VIBRATION_CONTROLLERS)}; "
+                f"the retrofit's MR damper takes {', '.join(names(VIBRATION))}; "
                 "the crash laws drive the MREA seat (--seat mrea)"
             )
         if self.seat == "unmodified" and self.control is not None:

@@ -9,8 +9,8 @@ import numpy as np
 
 from .. import kernel
 from ..biodynamic import interface_force_n
-from ..controllers import ALPHA_VLEA, Controller
 from ..criteria import dri, far_lumbar_pass
+from ..laws import ALPHA_VLEA, Controller
 from ..models import Plant
 from ..simulation import Trace
 from ..units import G
