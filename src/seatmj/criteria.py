@@ -26,6 +26,9 @@ import functools
 import math
 
 import numpy as np
+from numba import njit
+from scipy.linalg import expm
+from scipy.signal import lfilter, lfilter_zi, lti
 
 from .errors import ParameterError
 from .units import LBF, G
@@ -67,7 +70,7 @@ def dri_response(time, accel, omega: float = DRI_OMEGA_RAD_S, zeta: float = DRI_
     if not np.allclose(np.diff(t), dt):  # lsim's test
         raise ParameterError("the DRI input's times must be equally spaced")
     ad, bd0, bd1, c = _foh_matrices(omega, zeta, float(dt))
-    return _foh_kernel()(ad, bd0, bd1, c, np.ascontiguousarray(a, dtype=float))
+    return _foh_run(ad, bd0, bd1, c, np.ascontiguousarray(a, dtype=float))
 
 
 @functools.lru_cache(maxsize=64)
@@ -75,8 +78,6 @@ def _foh_matrices(omega: float, zeta: float, dt: float):
     """``scipy.signal.lsim``'s first-order-hold step of the DRI model (row-vector
     state in lsim's state-space form): ``Ad``, ``Bd0``, ``Bd1``, ``C`` (read-only;
     cached: every drop of a study has the same step)."""
-    from scipy.linalg import expm
-    from scipy.signal import lti
 
     sys = lti([1.0], [1.0, 2.0 * zeta * omega, omega * omega])._as_ss()
     a_m, b_m, c_m = (np.asarray(x, dtype=float) for x in (sys.A, sys.B, sys.C))
@@ -98,36 +99,26 @@ def _foh_matrices(omega: float, zeta: float, dt: float):
     return out
 
 
-_FOH = []
-
-
-def _foh_kernel():
-    """The compiled recursion ``x[i] = x[i-1] Ad + u[i-1] Bd0 + u[i] Bd1`` from
-    ``x[0] = 0``, output ``x[i] C`` (numba, compiled on first use and cached)."""
-    if not _FOH:
-        from numba import njit
-
-        @njit(cache=True)
-        def run(ad, bd0, bd1, c, u):
-            n = ad.shape[0]
-            x = np.zeros(n)
-            nxt = np.zeros(n)
-            y = np.zeros(u.size)
-            for i in range(1, u.size):
-                for j in range(n):
-                    acc = 0.0
-                    for k in range(n):
-                        acc += x[k] * ad[k, j]
-                    nxt[j] = acc + u[i - 1] * bd0[j] + u[i] * bd1[j]
-                out = 0.0
-                for j in range(n):
-                    x[j] = nxt[j]
-                    out += x[j] * c[j]
-                y[i] = out
-            return y
-
-        _FOH.append(run)
-    return _FOH[0]
+@njit(cache=True)
+def _foh_run(ad, bd0, bd1, c, u):
+    """The recursion ``x[i] = x[i-1] Ad + u[i-1] Bd0 + u[i] Bd1`` from ``x[0] = 0``,
+    output ``x[i] C`` (compiled: it cost twice a drop's stepping in Python)."""
+    n = ad.shape[0]
+    x = np.zeros(n)
+    nxt = np.zeros(n)
+    y = np.zeros(u.size)
+    for i in range(1, u.size):
+        for j in range(n):
+            acc = 0.0
+            for k in range(n):
+                acc += x[k] * ad[k, j]
+            nxt[j] = acc + u[i - 1] * bd0[j] + u[i] * bd1[j]
+        out = 0.0
+        for j in range(n):
+            x[j] = nxt[j]
+            out += x[j] * c[j]
+        y[i] = out
+    return y
 
 
 def dri(time, accel, omega: float = DRI_OMEGA_RAD_S, zeta: float = DRI_ZETA) -> float:
@@ -154,8 +145,6 @@ def cfc_filter(x, sample_rate_hz: float, cfc: float = PULSE_CFC) -> np.ndarray:
     and then backward (phaseless; gain ``1 / (1 + (f / (2.0775 CFC))^4)``, -3 dB at
     1.667 CFC).  Needs at least 10 samples per period of the -3 dB frequency.
     """
-    from scipy.signal import lfilter
-
     x = np.asarray(x, dtype=float)
     if not cfc > 0:
         raise ParameterError(f"CFC must be positive, got {cfc}")
@@ -171,8 +160,6 @@ def cfc_filter(x, sample_rate_hz: float, cfc: float = PULSE_CFC) -> np.ndarray:
     b = [a0, 2.0 * a0, a0]
     a = [1.0, 2.0 * (wa * wa - 1.0) / d, (1.0 - math.sqrt(2.0) * wa + wa * wa) / d]
     # start each pass from the signal's end value at rest (J211 suggests pre-event data)
-    from scipy.signal import lfilter_zi
-
     zi = lfilter_zi(b, a)
     y, _ = lfilter(b, a, x, zi=zi * x[0])
     y, _ = lfilter(b, a, y[::-1], zi=zi * y[-1])

@@ -41,10 +41,12 @@ from __future__ import annotations
 import csv
 import dataclasses
 import hashlib
+import inspect
 import io
 import itertools
 import json
 import math
+import multiprocessing
 import os
 import sys
 import time
@@ -52,12 +54,27 @@ import traceback
 import types
 import typing
 from collections.abc import Callable, Iterable
-from concurrent.futures import BrokenExecutor, Executor, as_completed
+from concurrent.futures import BrokenExecutor, Executor, ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+from scipy.stats import qmc
+
+from . import __version__, kernel
+from .crash import CrashJob, run_crash_job
 from .errors import ParameterError, SeatmjError
 from .faults import parse_faults
+from .io import _jsonable, atomic_write, prepare_output_dir, write_json
+from .runners import SweepJob, build_controller, build_damper, build_plant
+from .sh60 import CALIBRATED, SeatParameters
+from .sweep import run_sweep
+from .units import G
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
 
 KINDS = ("crash", "sweep")
 """Kinds of run a study can hold (``ride`` joins once it exists)."""
@@ -80,13 +97,7 @@ class StudyError(ParameterError):
 
 
 def _job_class(kind: str):
-    if kind == "crash":
-        from .crash import CrashJob
-
-        return CrashJob
-    from .runners import SweepJob
-
-    return SweepJob
+    return CrashJob if kind == "crash" else SweepJob
 
 
 def field_types(kind: str) -> dict[str, object]:
@@ -95,8 +106,6 @@ def field_types(kind: str) -> dict[str, object]:
     hints = typing.get_type_hints(cls)
     out = {f.name: hints[f.name] for f in dataclasses.fields(cls) if f.name != "seat_params"}
     if kind == "sweep":
-        from .sh60 import SeatParameters
-
         p_hints = typing.get_type_hints(SeatParameters)
         for f in dataclasses.fields(SeatParameters):
             if f.name != "provenance":
@@ -193,11 +202,6 @@ class StudySpec:
         """The Latin-hypercube points (scipy.stats.qmc), scaled to the ranges."""
         if not self.sample:
             return [{}]
-        import inspect
-
-        import numpy as np
-        from scipy.stats import qmc
-
         d = len(self.sample)
         key = "rng" if "rng" in inspect.signature(qmc.LatinHypercube).parameters else "seed"
         unit = qmc.LatinHypercube(d=d, **{key: self.seed}).random(self.n)
@@ -299,11 +303,6 @@ def parse_study(data: dict, source: str = "study") -> StudySpec:
 
 def load_study(path: Path) -> StudySpec:
     """Read and validate a study file (TOML)."""
-    if sys.version_info >= (3, 11):
-        import tomllib
-    else:  # pragma: no cover
-        import tomli as tomllib
-
     path = Path(path)
     try:
         data = tomllib.loads(path.read_text())
@@ -325,15 +324,10 @@ def make_job(kind: str, inputs: dict):
     if FAULTS_FIELD in kwargs:
         kwargs[FAULTS_FIELD] = parse_faults(kwargs[FAULTS_FIELD])
     if kind == "crash":
-        from .crash import CrashJob
-
         user_pulse = any(k in kwargs for k in ("pulse_file", "sink_rate", "peak_g"))
         if "pulse" not in kwargs and user_pulse:
             kwargs["pulse"] = None  # as the CLI: a user pulse replaces the preset
         return CrashJob(**kwargs)
-    from .runners import SweepJob
-    from .sh60 import CALIBRATED
-
     n = len(SEAT_PARAMS_PREFIX)
     params = {k[n:]: v for k, v in kwargs.items() if k.startswith(SEAT_PARAMS_PREFIX)}
     kwargs = {k: v for k, v in kwargs.items() if not k.startswith(SEAT_PARAMS_PREFIX)}
@@ -371,17 +365,11 @@ def flatten(obj, prefix: str = "") -> dict:
 
 
 def _crash_metrics(job) -> tuple[dict, dict]:
-    from .crash import run_crash_job
-
     result = run_crash_job(job, plants=_bounded(_PLANTS))
     return result.summary.to_dict(), {"config": result.config, "stats": result.stats}
 
 
 def _sweep_metrics(job) -> tuple[dict, dict]:
-    from .runners import build_controller, build_damper, build_plant
-    from .sweep import run_sweep
-    from .units import G
-
     key = ("sweep", job.seat, job.occupant, job.mass_kg, job.cushion, job.timestep_s)
     key += (job.seat_params,)
     if key not in _PLANTS:
@@ -409,8 +397,6 @@ def run_case(kind: str, case_id_: str, inputs: dict) -> dict:
     try:
         job = make_job(kind, inputs)
         summary, extra = (_crash_metrics if kind == "crash" else _sweep_metrics)(job)
-        from .io import _jsonable
-
         record.update(status="ok", metrics=_jsonable(flatten(summary)), error=None, **extra)
     except Exception as exc:
         line = (str(exc).strip().splitlines() or [""])[0]
@@ -485,17 +471,12 @@ def results_table(spec: StudySpec, records: list[dict]) -> str:
 
 def _warm() -> int:
     """Compile (or load) the kernel in a worker before its first case."""
-    from . import kernel
-
     kernel.compiled_callback()
     return os.getpid()
 
 
 def process_executor(workers: int) -> Executor:
     """A pool of ``workers`` fresh (spawned) processes, each with the kernel loaded."""
-    import multiprocessing
-    from concurrent.futures import ProcessPoolExecutor
-
     return ProcessPoolExecutor(
         max_workers=workers, mp_context=multiprocessing.get_context("spawn"), initializer=_warm
     )
@@ -548,8 +529,6 @@ class DaskExecutor:
 
 def prepare(out: Path) -> Path:
     """Create ``out/cases`` and remove a previous ``results.csv`` and ``study.json``."""
-    from .io import prepare_output_dir
-
     out = prepare_output_dir(out, STUDY_JSON)
     try:
         (out / RESULTS_CSV).unlink(missing_ok=True)
@@ -574,9 +553,6 @@ def run_study(
     ``results.csv`` (every case, in the study's order) and, last,
     ``study.json``.  Returns study.json's content.
     """
-    from . import __version__
-    from .io import atomic_write, write_json
-
     out = prepare(out_dir)
     cases = spec.cases()
     records: dict[str, dict] = {}
