@@ -28,6 +28,7 @@ from . import iso2631
 from .errors import ParameterError
 from .excitation import CockpitSpectrum, cockpit_preset
 from .faults import Fault
+from .laws import TEST_STAND_CURRENT_A
 from .models import Plant
 from .progress import Progress
 from .runners import SweepJob, build_controller, build_damper, build_plant
@@ -63,7 +64,7 @@ class RideJob:
     occupant: str | None = "50m"
     mass_kg: float | None = None
     control: str | None = None
-    current_a: float = 0.5
+    current_a: float = TEST_STAND_CURRENT_A
     zeta: float | None = None
     friction_n: float | None = None
     cushion: bool = False

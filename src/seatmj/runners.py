@@ -14,7 +14,7 @@ from . import laws
 from .damper import MRDamper
 from .errors import ParameterError
 from .faults import Fault, check_faults
-from .laws import VIBRATION, Law
+from .laws import TEST_STAND_CURRENT_A, VIBRATION, Law
 from .models import Plant, SdofSeat
 from .modes import modal_analysis
 from .occupants import get_occupant
@@ -57,7 +57,7 @@ class SweepJob:
     mass_kg: float | None = None
     control: str | None = None
     control_params: tuple[tuple[str, float], ...] = ()
-    current_a: float = 0.5
+    current_a: float = TEST_STAND_CURRENT_A
     zeta: float | None = None
     friction_n: float | None = None
     cushion: bool = False
@@ -139,7 +139,11 @@ def build_plant(job: SweepJob) -> Plant:
 
 
 def build_controller(
-    name: str, plant: Plant, current_a: float = 0.5, params=(), family: str = VIBRATION
+    name: str,
+    plant: Plant,
+    current_a: float = TEST_STAND_CURRENT_A,
+    params=(),
+    family: str = VIBRATION,
 ) -> Law:
     """A law by name (``seatmj.laws.REGISTRY``; hook gains from the plant, Eq. 4.5), or a
     user's ``path/to/file.py:function`` with its ``(name, value)`` parameters."""

@@ -52,7 +52,15 @@ from .stroke_target import (
     STROKE_TARGET_PERIOD_S,
     StrokeTarget,
 )
-from .vibration import ConstantCurrent, FieldOff, Groundhook, Skyhook, VibrationLaw, hook_gain
+from .vibration import (
+    TEST_STAND_CURRENT_A,
+    ConstantCurrent,
+    FieldOff,
+    Groundhook,
+    Skyhook,
+    VibrationLaw,
+    hook_gain,
+)
 
 for _module in pkgutil.iter_modules(__path__):  # a law in a new module registers too
     importlib.import_module(f"{__name__}.{_module.name}")
@@ -68,6 +76,7 @@ __all__ = [
     "PREDICT_STEP_S",
     "REGISTRY",
     "STROKE_TARGET_PERIOD_S",
+    "TEST_STAND_CURRENT_A",
     "VIBRATION",
     "VPEA_NOTCH_END_M",
     "VPEA_NOTCH_START_M",

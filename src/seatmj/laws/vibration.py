@@ -14,6 +14,10 @@ from typing import ClassVar
 from ..errors import ParameterError
 from .base import CURRENT, VIBRATION, Law, compiled_law
 
+TEST_STAND_CURRENT_A = 0.5
+"""The constant-current law's default coil current: the test stand's 0.5 A
+(docs/physics.md 4) [A]."""
+
 
 class VibrationLaw(Law):
     """A law of the seat's MR damper in service (ride vibration)."""
@@ -21,7 +25,7 @@ class VibrationLaw(Law):
     family: ClassVar[str] = VIBRATION
 
     @classmethod
-    def for_plant(cls, plant, current_a: float = 0.5) -> VibrationLaw:
+    def for_plant(cls, plant, current_a: float = TEST_STAND_CURRENT_A) -> VibrationLaw:
         """The law for ``plant``, as the runners build it by name."""
         return cls()
 
@@ -50,9 +54,9 @@ def constant_current(t, stroke, rate, rel_vel, abs_vel, floor_vel, floor_accel, 
 
 @dataclass(frozen=True)
 class ConstantCurrent(VibrationLaw):
-    """Constant coil current ``current_a`` [A] (0.5 A on the test stand)."""
+    """Constant coil current ``current_a`` [A] (default the test stand's)."""
 
-    current_a: float = 0.5
+    current_a: float = TEST_STAND_CURRENT_A
     name: ClassVar[str] = "constant"
     output: ClassVar[str] = CURRENT
     step: ClassVar = constant_current
@@ -63,7 +67,7 @@ class ConstantCurrent(VibrationLaw):
             raise ParameterError(f"current must be >= 0 A, got {self.current_a}")
 
     @classmethod
-    def for_plant(cls, plant, current_a: float = 0.5) -> ConstantCurrent:
+    def for_plant(cls, plant, current_a: float = TEST_STAND_CURRENT_A) -> ConstantCurrent:
         return cls(current_a)
 
     def params(self) -> tuple[float, ...]:
@@ -111,7 +115,7 @@ class Skyhook(VibrationLaw):
         return cls(hook_gain(mass_kg, stiffness_n_per_m, zeta))
 
     @classmethod
-    def for_plant(cls, plant, current_a: float = 0.5) -> Skyhook:
+    def for_plant(cls, plant, current_a: float = TEST_STAND_CURRENT_A) -> Skyhook:
         return cls.for_seat(plant.supported_mass_kg, plant.stiffness_n_per_m)
 
     def params(self) -> tuple[float, ...]:
@@ -148,7 +152,7 @@ class Groundhook(VibrationLaw):
         return cls(hook_gain(mass_kg, stiffness_n_per_m, zeta))
 
     @classmethod
-    def for_plant(cls, plant, current_a: float = 0.5) -> Groundhook:
+    def for_plant(cls, plant, current_a: float = TEST_STAND_CURRENT_A) -> Groundhook:
         return cls.for_seat(plant.supported_mass_kg, plant.stiffness_n_per_m)
 
     def params(self) -> tuple[float, ...]:
