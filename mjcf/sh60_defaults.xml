@@ -5,11 +5,13 @@
 -->
 <mujoco>
   <compiler angle="radian" autolimits="true"/>
-  <!-- 0.1 ms: at 0.2 ms the stiff roller contacts sustain a numerical limit
-       cycle at rest (seatmj measured); the FLEA friction needs solreffriction >= 2 dt -->
+  <!-- 0.2 ms: the largest step at which no constraint time constant below
+       (solref 0.4-0.5 ms) falls under MuJoCo's 2 dt floor, so the model is the
+       same as at 0.1 ms; halving it moves every Table 4.1 entry < 0.25 points
+       (tests/test_sh60.py; issue 10) -->
   <!-- elliptic friction cones: each roller contact has one normal and two
        tangential rows, so its friction force and slip power are read directly -->
-  <option timestep="1e-4" integrator="implicitfast" cone="elliptic"/>
+  <option timestep="2e-4" integrator="implicitfast" cone="elliptic"/>
   <visual>
     <global offwidth="1280" offheight="960"/>
   </visual>
