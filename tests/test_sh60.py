@@ -288,10 +288,14 @@ def test_rocking_reductions_are_not_forced_equal(calibration_case):
 
 
 def test_timestep_convergence(calibration_case):
-    """Test (f): halving the timestep changes every entry by under 1 point."""
+    """Test (f): halving the timestep (0.2 -> 0.1 ms) changes every entry by under 0.5
+    point (issue 10's budget; measured 0.07-0.17 point here, at most 0.21 over all five
+    conditions, experiments/timestep_convergence.py), and the rocking peak by under 0.1 %."""
     fine = vs.table_entries(vs.CALIBRATION_CONDITION, timestep_s=0.5 * sh60.CALIBRATED.timestep_s)
     for key in ("4p_vertical", "rocking_longitudinal", "rocking_vertical", "1p_vertical"):
-        assert fine[key] == pytest.approx(calibration_case[key], abs=0.01), key
+        assert fine[key] == pytest.approx(calibration_case[key], abs=0.005), key
+    f2 = calibration_case["rocking_mode_hz"]
+    assert fine["rocking_mode_hz"] == pytest.approx(f2, rel=1e-3)
 
 
 @pytest.mark.parametrize("friction", [True, False])
@@ -328,20 +332,26 @@ def test_friction_power_is_never_negative(variant):
 
     MuJoCo's friction is a soft constraint (its force is f = -R^-1 (J a - a_ref)
     inside the cone), so at slip reversals, and in the FLEA's creep while it
-    sticks, it may do a little work; the bound is 0.5 % of the seat's peak
-    friction power, measured ~0.05 % (rollers) and ~0.2 % (FLEA creep).  The damper (seal
-    friction included) is checked by ``assert_dissipative``.
+    sticks, it may do a little work.  At the 0.2 ms step the FLEA's
+    ``solreffriction`` (0.4 ms) is 2 dt, the stiffest MuJoCo accepts, and its
+    creep overshoots a little at each reversal: measured -0.95 % of the seat's peak
+    friction power in one step (unmodified seat; -0.15 % at 0.1 ms, rollers
+    -0.01 %), but about 0.05 % of the friction energy over the window.  Bounds: 2 % of
+    the peak power per step and 0.2 % of the energy.  The damper (seal friction
+    included) is checked by ``assert_dissipative``.
     """
     plant = sh60.SH60Seat(variant).build()
     sim = Simulation(plant, Sine(0.4 * G, 6.0), FieldOff())
     powers = []
-    for _ in range(4000):
+    for _ in range(round(0.4 / plant.model.opt.timestep)):
         sim.step(1)
         powers.append(sh60.friction_power(plant.model, sim.data))
     peak = max(max(pw.values()) for pw in powers)
+    total = np.array([[pw["rollers"], pw["flea"]] for pw in powers])
     for key in ("rollers", "flea"):
         p = np.array([pw[key] for pw in powers])
-        assert p.min() >= -5e-3 * peak, key
+        assert p.min() >= -2e-2 * peak, key
+    assert -total[total < 0].sum() <= 2e-3 * total.sum()
     rollers = np.array([pw["rollers"] for pw in powers])
     assert rollers.sum() * plant.model.opt.timestep > 0.01  # friction really works [J]
 

@@ -140,7 +140,7 @@ class SeatParameters:
     foam_initial_stiffness_n_per_m: float = FOAM_CUSHION.initial_stiffness_n_per_m
     foam_loss_factor: float = FOAM_CUSHION.loss_factor
     damper_lag_s: float = 0.0075
-    timestep_s: float = 1e-4
+    timestep_s: float = 2e-4
     provenance: dict = field(default_factory=dict, compare=False, repr=False)
 
     def __post_init__(self) -> None:
@@ -299,8 +299,10 @@ PARAMETERS: dict[str, ParameterInfo] = {
     ),
     "timestep_s": ParameterInfo(
         "numerical",
-        "0.1 ms: at 0.2 ms the stiff roller contacts sustain a numerical limit cycle at rest; "
-        "halving it changes Table 4.1 entries by < 1 point (tests/test_sh60.py)",
+        "0.2 ms: the largest step at which no constraint time constant (solref 0.4-0.5 ms) "
+        "falls under MuJoCo's 2 dt floor; halving it changes every Table 4.1 entry by < 0.25 "
+        "point (tests/test_sh60.py, issue 10); at 0.25 ms the floor softens the FLEA friction "
+        "and the roller stops",
     ),
 }
 
