@@ -18,7 +18,7 @@ from seatmj.recording import (
     mujoco_to_rerun_quat,
     read_scalars,
 )
-from seatmj.sh60 import SH60Seat
+from seatmj.sh60 import CALIBRATED, SH60Seat
 from seatmj.sweep import SweepSettings, _block_steps
 
 
@@ -157,7 +157,7 @@ def test_crash_recording_matches_the_csv(crash_recording):
         assert p in paths, p
     table = _csv(out / "crash.csv")
     series = read_scalars(rrd)
-    step = decimation(1e-4, CRASH_RATE_HZ)
+    step = decimation(CALIBRATED.timestep_s, CRASH_RATE_HZ)  # the SH-60 seat's step
     for entity, column in (
         ("/signals/stroke_m", "stroke_m"),
         ("/signals/spring_cap/travel_m", "spring_cap_travel_m"),
