@@ -67,27 +67,44 @@ def test_sdof_sweep_matches_main_settings(sdof_50m, law, name):
     )
 
 
+REFERENCE = SweepSettings(window_s=6.0, rtol=1e-4, atol=2e-5, max_time_s=60.0)
+"""A tighter, longer measurement of the same steady state: 6 s windows agreeing
+within 1e-4 + 2e-5 twice (up to 60 s simulated)."""
+
+
 @pytest.mark.parametrize(
     "seat, control", [("unmodified", None), ("retrofit", "skyhook")], ids=["unmodified", "skyhook"]
 )
-def test_sh60_sweep_matches_main_settings(seat, control):
+def test_sh60_sweep_matches_a_longer_measurement(seat, control):
     """The multibody seat (lightly damped rocking modes, roller and seal friction) on 4
-    points through its modes.  With friction a small |T| settles less tightly: the
-    retrofit's seat-top channel at 8.1 Hz (|T| 0.023) differs by 1.8e-4 (0.8 %) between
-    0.1 s and 0.5 s blocks, so the bound is 2e-3 relative or 2.5e-4 absolute: 2.5e-4 in
-    a |T| moves a Table 4.1 reduction 1 - T/T_ref by at most 0.5 point for T_ref >= 0.05
-    (the smallest reference |T| of its entries is the unmodified seat's 4P, ~0.4).
+    points through its modes.  With friction the steady response is not exactly
+    periodic: a 0.5 s block's |T| scatters by 1e-4-4e-3 (issue 10), so main's
+    one-block rule reports one sample of that scatter, and the 2 s windows of the
+    defaults average it.  Against ``REFERENCE``: the defaults within 1e-3 relative +
+    2.5e-4 absolute (2.5e-4 in a |T| moves a Table 4.1 reduction 1 - T/T_ref by at
+    most 0.5 point for T_ref >= 0.05; the smallest reference |T| of its entries is the
+    unmodified seat's 4P, ~0.4), measured at 0.23 of that bound; main's rule within
+    2e-3 + 2.5e-4 (measured 0.44 of the defaults' bound).  ``FAST_LINEAR_SETTINGS``
+    is for linear seats (tested above): its 0.1 s blocks scatter more on this one
+    (measured 3.8x the defaults' bound, skyhook).
     Speed is the benchmark's (bench_table41.py), not asserted here."""
     freqs = (4.3, 6.0, 8.1, 17.2)
     job = SweepJob(seat=seat, occupant="50m", control=control, frequencies_hz=freqs)
     plant = build_plant(job)
     ctl = build_controller(job.control_name, plant)
     damper, friction = build_damper(job, plant)
-    runs = [
-        run_sweep(plant, freqs, A_02G, ctl, damper, friction, settings=s)
-        for s in (FAST_LINEAR_SETTINGS, MAIN_SETTINGS)
-    ]
-    _assert_close(*runs, atol=2.5e-4)
+    runs = {
+        name: run_sweep(plant, freqs, A_02G, ctl, damper, friction, settings=s)
+        for name, s in (
+            ("reference", REFERENCE),
+            ("defaults", SweepSettings()),
+            ("main", MAIN_SETTINGS),
+        )
+    }
+    assert all(p.converged for p in runs["reference"].points)
+    assert all(p.converged for p in runs["defaults"].points)
+    _assert_close(runs["defaults"], runs["reference"], rtol=1e-3, atol=2.5e-4)
+    _assert_close(runs["main"], runs["reference"], rtol=2e-3, atol=2.5e-4)
 
 
 def test_sweep_numbers_do_not_depend_on_the_thread_count(sdof_50m):

@@ -7,11 +7,26 @@ point from the seat's rest state, as before issue 10).  It is stepped in
 measurement blocks of whole periods (at least ``min_block_s`` and
 ``min_periods``); the transmissibility of every channel is the
 single-bin DFT amplitude of its absolute acceleration at the drive frequency
-over the floor's.  Settling is decided by convergence: the point is taken
-when ``settle_blocks`` consecutive block-to-block changes are all within ``rtol`` on every channel (or, for a
-response that never settles, e.g. rattle across a clearance, when
-``max_time_s`` runs out: the point is then flagged ``converged = False`` and
-its block-to-block spread is reported).
+over the floor's, taken over an averaging window of the last whole blocks
+spanning at least ``window_s`` (2 s; the blocks' complex amplitudes summed:
+the DFT over the window).  Settling is decided by convergence: the point is
+taken when ``settle_blocks`` consecutive window-to-window changes (the last
+window against the one before it) are all within ``rtol`` |T| + ``atol`` on
+every channel (or, for a response that never settles, e.g. rattle across a
+clearance, when ``max_time_s`` runs out: the point is then flagged
+``converged = False`` and its window-to-window spread is reported).
+
+Why windows (issue 10): with the rollers' Coulomb friction the steady
+response of the SH-60 seat is not exactly periodic; a 0.5 s block's |T|
+keeps scattering by 1e-4-1e-3 (a slow stick-slip modulation, periods of
+several seconds), so a block-to-block rule at 2e-4 passes only by chance
+(10 of the 30 points of the README's main sweep ran to the 30 s limit) and
+then reports one sample of the scatter.  A 2 s window averages the
+modulation; on a decaying transient the window rule is the tighter one (a
+mode of time constant tau leaves a residual ~ change / (exp(T / tau) - 1)
+after a comparison over T: ~0.9x the change for 2 s windows, ~5x for 0.5 s
+blocks at the seat's 2.7 s rocking time constant).  ``window_s = 0`` is
+main's rule (each block alone, ``MAIN_SETTINGS``).
 
 Before anything is stepped, :func:`check_sweep` holds the request to the
 timestep's resolution (``MIN_STEPS_PER_PERIOD``), to the lowest frequency the
@@ -84,13 +99,15 @@ it (each chain's first point starts from rest)."""
 class SweepSettings:
     """Numerical settings of the stepped sine.
 
-    The defaults are the settings measured fastest on the shipped SH-60 seat
-    (roller and seal friction, issue 9): every point from rest, blocks of at least
-    0.5 s and 4 periods.  ``FAST_LINEAR_SETTINGS`` (0.1 s / 1 period, continuing
-    from the previous frequency) was 1.73x faster on the earlier frictionless
-    seat but 0.51x on the friction seat (0.74x with short blocks from rest):
-    with friction a short block's |T| drifts, so more blocks are needed before
-    two agree (`python benchmarks/bench_table41.py`).
+    The defaults: every point from rest, blocks of at least 0.5 s and 4 periods,
+    |T| over 2 s windows settled to 5e-4 + 1e-4 (issue 10: on the SH-60 seat's
+    friction they converge every point of the README's main sweep, where main's
+    one-block rule, ``MAIN_SETTINGS``, left 10 of 30 at the 30 s limit at 0.2 ms,
+    in about half the steps).  ``FAST_LINEAR_SETTINGS`` (0.1 s / 1 period,
+    continuing from the previous frequency) was 1.73x faster on the earlier
+    frictionless seat but 0.51x on the friction seat (0.74x with short blocks from
+    rest): with friction a short block's |T| drifts, so more blocks are needed
+    before two agree (`python benchmarks/bench_table41.py`).
 
     Attributes:
         min_block_s: shortest measurement block [s].
@@ -99,9 +116,18 @@ class SweepSettings:
             single-bin |T|; short blocks only let a settled point be seen
             sooner on a linear seat.  Realistic sensors keep at least
             ``NOISY_MIN_BLOCK_S`` and ``NOISY_MIN_PERIODS``.
-        rtol: block-to-block relative change of |T| that counts as settled [-].
+        window_s: shortest averaging window [s]: |T| is measured over the last
+            whole blocks spanning at least this (their complex amplitudes
+            summed), and settling compares it with the window before; 0: each
+            block alone (main's rule).  Realistic sensors keep their own
+            averaging rule (``NOISY_*``).
+        rtol: window-to-window relative change of |T| that counts as settled [-].
+            With ``atol``, 5e-4 and 1e-4 keep a Table 4.1 reduction
+            ``1 - T / T_ref`` within ~0.1 point (0.2 point at ``T_ref`` 0.05)
+            of the converged value; the defaults' entries differ from main's
+            rule by under 0.5 point (benchmarks/bench_table41.py).
         atol: absolute change of |T| that counts as settled (for tiny |T|) [-].
-        settle_blocks: consecutive settled changes required (guards against a
+        settle_blocks: consecutive settled comparisons required (guards against a
             beating transient that agrees by chance) [-].
         max_time_s: longest time simulated at one frequency [s].
         start: where each frequency's run starts: ``"rest"`` (default, every
@@ -115,15 +141,18 @@ class SweepSettings:
 
     min_block_s: float = 0.5
     min_periods: int = 4
-    rtol: float = 2e-4
-    atol: float = 1e-5
+    rtol: float = 5e-4
+    atol: float = 1e-4
     settle_blocks: int = 2
+    window_s: float = 2.0
     max_time_s: float = 30.0
     start: str = "rest"
 
     def __post_init__(self) -> None:
         if not (self.min_block_s > 0 and self.min_periods >= 1 and self.max_time_s > 0):
             raise ParameterError("sweep settings must be positive")
+        if not (math.isfinite(self.window_s) and self.window_s >= 0):
+            raise ParameterError(f"averaging window must be >= 0 s, got {self.window_s}")
         if not math.isfinite(self.max_time_s):
             raise ParameterError(f"max_time_s must be finite, got {self.max_time_s}")
         if self.settle_blocks < 1:
@@ -136,10 +165,15 @@ class SweepSettings:
             )
 
 
-MAIN_SETTINGS = SweepSettings(min_block_s=0.5, min_periods=4, start="rest")
+MAIN_SETTINGS = SweepSettings(
+    min_block_s=0.5, min_periods=4, rtol=2e-4, atol=1e-5, window_s=0.0, start="rest"
+)
 """The sweep settings of main before issue 10 (every point from rest, blocks of at
-least 0.5 s and 4 periods): the benchmarks' and tests' baseline, and the default."""
-FAST_LINEAR_SETTINGS = SweepSettings(min_block_s=0.1, min_periods=1, start="previous")
+least 0.5 s and 4 periods, each block's |T| against the previous one's within
+2e-4 + 1e-5): the benchmarks' and tests' baseline."""
+FAST_LINEAR_SETTINGS = SweepSettings(
+    min_block_s=0.1, min_periods=1, rtol=2e-4, atol=1e-5, window_s=0.0, start="previous"
+)
 """Issue 10's stepped sine: continuing from the previous frequency, blocks of 0.1 s
 and 1 period; faster on linear seats (see :class:`SweepSettings`)."""
 
@@ -357,6 +391,9 @@ a shorter block scatters more and adds less to the average, so the rule would st
 on a noisier average)."""
 NOISY_MIN_PERIODS = 4
 """Realistic sensors: fewest periods in a block [-] (with ``NOISY_MIN_BLOCK_S``)."""
+NOISY_ATOL = 1e-5
+"""Realistic sensors: absolute change of |T| that counts as settled [-] (main's
+``atol``, with which ``NOISY_RTOL`` was set)."""
 
 
 def effective_settings(settings: SweepSettings, sensors=None) -> SweepSettings:
@@ -393,6 +430,19 @@ def _block_steps(frequency_hz: float, dt: float, settings: SweepSettings) -> int
     return max(2, round(periods / (frequency_hz * dt)))
 
 
+def _window_blocks(frequency_hz: float, dt: float, settings: SweepSettings) -> int:
+    """Blocks in an averaging window: the fewest whole blocks spanning ``window_s``."""
+    block_s = _block_steps(frequency_hz, dt, settings) * dt
+    return max(1, math.ceil(settings.window_s / block_s - 1e-9))
+
+
+def least_time_s(frequency_hz: float, dt: float, settings: SweepSettings) -> float:
+    """Shortest simulated time the settling rule can take a point in [s]: two
+    windows, then ``settle_blocks - 1`` more blocks of agreement."""
+    n = _window_blocks(frequency_hz, dt, settings)
+    return (2 * n + settings.settle_blocks - 1) * _block_steps(frequency_hz, dt, settings) * dt
+
+
 def bytes_per_step(model: mujoco.MjModel) -> int:
     """Bytes one step of a measurement block holds: rollout state and sensors, the
     trace's copies of them, the step log [bytes]."""
@@ -420,7 +470,8 @@ def check_sweep(
         )
     blocks = settings.settle_blocks + 1
     f_low = blocks * settings.min_periods / settings.max_time_s
-    too_low = freqs[freqs < f_low * (1 - 1e-12)]
+    slow = [f for f in freqs if least_time_s(float(f), dt, settings) > settings.max_time_s]
+    too_low = freqs[(freqs < f_low * (1 - 1e-12)) | np.isin(freqs, slow)]
     if too_low.size:
         raise ParameterError(
             f"drive frequency {too_low.min():g} Hz is below {f_low:g} Hz, the lowest the "
@@ -510,8 +561,12 @@ def measure_point(
     previous: dict[str, float] | None = None
     streak = 0
     noisy = sensors is not None and sensors.realistic
+    # ideal sensors: |T| over the last ``window`` blocks against the window before
+    window = 1 if noisy else _window_blocks(frequency_hz, dt, settings)
+    blocks: list[tuple[dict[str, complex], complex]] = []  # (channels, floor) per block
     acc: dict[str, complex] | None = None  # noisy: sums of the blocks' amplitudes
     acc_floor = 0j
+    atol = NOISY_ATOL if noisy else settings.atol
     while True:
         block_start = sim.time
         trace = sim.step(nstep)
@@ -526,6 +581,12 @@ def measure_point(
         current = {k: abs(v) / abs(floor_c) for k, v in raw.items()}
         if block_start < measure_from:
             continue  # the fault is still taking effect
+        if window > 1:
+            blocks.append((raw, floor_c))
+            del blocks[: -2 * window]
+            if len(blocks) < 2 * window:
+                continue
+            current, previous = (_window_t(blocks[-window:]), _window_t(blocks[:window]))
         if acc is not None:
             acc = {k: acc[k] + raw[k] for k in raw}
             acc_floor += floor_c
@@ -534,9 +595,7 @@ def measure_point(
             spread = max(abs(current[k] - previous[k]) / max(current[k], 1e-12) for k in current)
             rtol = NOISY_START_RTOL if (noisy and acc is None) else settings.rtol
             rtol = NOISY_RTOL if (noisy and acc is not None) else rtol
-            agree = all(
-                abs(current[k] - previous[k]) <= rtol * current[k] + settings.atol for k in current
-            )
+            agree = all(abs(current[k] - previous[k]) <= rtol * current[k] + atol for k in current)
             if noisy and acc is None:
                 if agree:  # the transient is down to the noise: average from here
                     acc, acc_floor = dict(raw), floor_c
@@ -566,6 +625,14 @@ def measure_point(
                     final_state=(d.qpos.copy(), d.qvel.copy(), d.act.copy()),
                 )
         previous = current
+
+
+def _window_t(blocks: list[tuple[dict[str, complex], complex]]) -> dict[str, float]:
+    """|T| per channel over consecutive whole-period blocks: the single-bin DFT over
+    their span (the blocks' complex amplitudes summed, each over the same number of
+    samples), over the floor's."""
+    floor = sum(f for _, f in blocks)
+    return {k: abs(sum(raw[k] for raw, _ in blocks)) / abs(floor) for k in blocks[0][0]}
 
 
 def _chains(freqs: np.ndarray, dt: float, settings: SweepSettings, n: int) -> list[list[int]]:
