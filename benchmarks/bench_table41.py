@@ -1,4 +1,4 @@
-"""Table 4.1's workload in reference workloads, main's sweep settings vs the new ones, and
+"""Table 4.1's workload in reference workloads, main's settings vs the new ones, and
 thread scaling on a sweep.
 
 Reference workload: 1,000,000 bare ``mj_step`` of ``mjcf/sdof_seat.xml``
@@ -10,11 +10,19 @@ Workload: ``vibration_study.run_condition`` of the conditions given (default:
 the calibration condition ``50m_0.2g``, one fifth of Table 4.1: the
 unmodified seat's 2-20 Hz grid, its rocking-mode search and the three
 retrofit configurations, 4 sweeps and about 115 points; ``--conditions all``
-runs the whole table), on the current SH-60 model, once with main's sweep
-settings (``MAIN_SETTINGS``: every point from rest, blocks of at least 0.5 s
-and 4 periods, the default) and once with issue 10's ``FAST_LINEAR_SETTINGS``, 2 threads
-each.  Printed: both in reference workloads, their ratio, the Table 4.1
-entries of both and their differences in points.
+runs the whole table), on the current SH-60 model, once per variant
+(``--variants``, 2 threads each; the first is the baseline):
+
+* ``main``: main before issue 10: the SH-60 seat at 0.1 ms and main's sweep
+  rule (``MAIN_SETTINGS``: every point from rest, 0.5 s / 4-period blocks, each
+  block against the previous one within 2e-4 + 1e-5);
+* ``new``: the defaults (the model's 0.2 ms step, ``SweepSettings()``: 2 s
+  averaging windows within 5e-4 + 1e-4);
+* ``main-rule``: main's rule at the model's 0.2 ms step (the step's share);
+* ``fast-linear``: ``FAST_LINEAR_SETTINGS`` at the model's step.
+
+Printed: each in reference workloads, its ratio to the first, the Table 4.1
+entries and their differences from the first in points.
 
 Thread scaling: one retrofit skyhook sweep (50m, 0.2 g, 9 points of the
 grid) with 1 and with 2 threads, repeated ``--repeats`` times interleaved;
@@ -36,6 +44,7 @@ import time
 
 import mujoco
 
+from seatmj import kernel
 from seatmj import vibration_study as vs
 from seatmj.models import model_file
 from seatmj.published import ROTOR_1P_HZ, ROTOR_4P_HZ
@@ -43,6 +52,7 @@ from seatmj.runners import SweepJob, build_controller, build_damper, build_plant
 from seatmj.sweep import (
     FAST_LINEAR_SETTINGS,
     MAIN_SETTINGS,
+    SweepSettings,
     frequency_grid,
     run_sweep,
 )
@@ -50,6 +60,15 @@ from seatmj.units import G
 
 KEYS = ("4p_vertical", "rocking_longitudinal", "rocking_vertical", "1p_vertical")
 REFERENCE_STEPS = 1_000_000
+MAIN_TIMESTEP_S = 1e-4
+"""The SH-60 seat's step on main before issue 10 [s]."""
+VARIANTS = {
+    # name: (sweep settings, SH-60 timestep [s] or None for the model's)
+    "main": (MAIN_SETTINGS, MAIN_TIMESTEP_S),
+    "new": (SweepSettings(), None),
+    "main-rule": (MAIN_SETTINGS, None),
+    "fast-linear": (FAST_LINEAR_SETTINGS, None),
+}
 
 
 def reference_workload_s() -> float:
@@ -61,10 +80,10 @@ def reference_workload_s() -> float:
     return time.perf_counter() - t0
 
 
-def table(conditions, settings) -> tuple[float, float, dict]:
+def table(conditions, settings, timestep_s) -> tuple[float, float, dict]:
     """(wall [s], CPU [s], metrics by condition) of ``run_condition`` over ``conditions``."""
     wall0, cpu0 = time.perf_counter(), time.process_time()
-    results = {c: vs.run_condition(c, settings=settings) for c in conditions}
+    results = {c: vs.run_condition(c, settings=settings, timestep_s=timestep_s) for c in conditions}
     return time.perf_counter() - wall0, time.process_time() - cpu0, results
 
 
@@ -122,18 +141,30 @@ def main() -> int:
     ap.add_argument("--conditions", default=vs.CALIBRATION_CONDITION, help="comma list or 'all'")
     ap.add_argument("--repeats", type=int, default=3, help="thread-scaling repeats")
     ap.add_argument("--skip-table", action="store_true", help="thread scaling only")
+    ap.add_argument(
+        "--variants",
+        default="main,new",
+        help=f"comma list of {', '.join(VARIANTS)}; the first is the baseline",
+    )
     args = ap.parse_args()
     conditions = list(vs.CONDITIONS) if args.conditions == "all" else args.conditions.split(",")
     bad = [c for c in conditions if c not in vs.CONDITIONS]
     if bad:
         print(f"error: unknown condition {bad[0]!r}; choose from {', '.join(vs.CONDITIONS)}")
         return 2
+    variants = args.variants.split(",")
+    bad = [v for v in variants if v not in VARIANTS]
+    if bad or len(variants) < 2:
+        print(f"error: --variants needs two or more of {', '.join(VARIANTS)}, got {args.variants}")
+        return 2
     print(f"load average at start: {os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs")
+    kernel.compiled_callback()  # compile (or load) the kernel before anything is timed
     ref_a = reference_workload_s()
     if not args.skip_table:
         runs = {}
-        for label, settings in (("main", MAIN_SETTINGS), ("new", FAST_LINEAR_SETTINGS)):
-            runs[label] = table(conditions, settings)
+        for label in variants:
+            settings, timestep_s = VARIANTS[label]
+            runs[label] = table(conditions, settings, timestep_s)
     scaling, machine = [], []
     for _ in range(args.repeats):
         one = scaling_sweep(1)
@@ -152,36 +183,44 @@ def main() -> int:
             steps = sum(
                 p.steps for r in res.values() for sw in r.sweeps.values() for p in sw.points
             )
+            unsettled = sum(
+                not p.converged for r in res.values() for sw in r.sweeps.values() for p in sw.points
+            )
+            points = sum(len(sw.points) for r in res.values() for sw in r.sweeps.values())
             print(
-                f"  {label:5s} settings: {wall:7.1f} s wall = {wall / ref:6.1f} reference workloads; "
+                f"  {label:11s}: {wall:7.1f} s wall = {wall / ref:6.1f} reference workloads; "
                 f"CPU {cpu:.0f} s ({cpu / wall:.2f} cores busy) = {cpu / ref:.1f} reference "
-                f"workloads of CPU; {steps / 1e6:.2f} million SH-60 steps"
+                f"workloads of CPU; {steps / 1e6:.2f} million SH-60 steps; "
+                f"{unsettled} of {points} points unsettled"
             )
             print("\n".join(where_time_goes(res)))
-        speedup = runs["main"][0] / runs["new"][0]
-        print(
-            f"  new over main: {speedup:.2f}x less wall, "
-            f"{runs['main'][1] / runs['new'][1]:.2f}x less CPU"
-        )
+        base = variants[0]
         scale = len(vs.CONDITIONS) / len(conditions)
-        print(
-            f"  the whole table (x{scale:g}) would be "
-            f"about {scale * runs['new'][0] / ref:.0f} reference workloads "
-            f"(main: {scale * runs['main'][0] / ref:.0f}; target <= 20)"
-        )
-        print(
-            f"\n  {'condition':18s} {'entry':22s} {'main':>8s} {'new':>8s} {'diff [points]':>14s}"
-        )
-        worst = 0.0
-        for c in conditions:
-            for k in KEYS:
-                a, b = runs["main"][2][c].metrics[k], runs["new"][2][c].metrics[k]
-                worst = max(worst, abs(100 * (b - a)))
-                print(f"  {c:18s} {k:22s} {100 * a:8.2f} {100 * b:8.2f} {100 * (b - a):14.3f}")
-            fa = runs["main"][2][c].metrics["rocking_mode_hz"]
-            fb = runs["new"][2][c].metrics["rocking_mode_hz"]
-            print(f"  {c:18s} {'rocking mode [Hz]':22s} {fa:8.3f} {fb:8.3f} {fb - fa:14.4f}")
-        print(f"  largest entry difference: {worst:.3f} points (tolerance 0.5)")
+        for label in variants[1:]:
+            print(
+                f"  {label} over {base}: {runs[base][0] / runs[label][0]:.2f}x less wall, "
+                f"{runs[base][1] / runs[label][1]:.2f}x less CPU; the whole table (x{scale:g}) "
+                f"would be about {scale * runs[label][0] / ref:.0f} reference workloads "
+                f"({base}: {scale * runs[base][0] / ref:.0f}; target <= 20)"
+            )
+        for label in variants[1:]:
+            print(
+                f"\n  {'condition':18s} {'entry':22s} {base:>11s} {label:>11s} {'diff [points]':>14s}"
+            )
+            worst = 0.0
+            for c in conditions:
+                for k in KEYS:
+                    a, b = runs[base][2][c].metrics[k], runs[label][2][c].metrics[k]
+                    worst = max(worst, abs(100 * (b - a)))
+                    print(
+                        f"  {c:18s} {k:22s} {100 * a:11.2f} {100 * b:11.2f} {100 * (b - a):14.3f}"
+                    )
+                fa = runs[base][2][c].metrics["rocking_mode_hz"]
+                fb = runs[label][2][c].metrics["rocking_mode_hz"]
+                print(f"  {c:18s} {'rocking mode [Hz]':22s} {fa:11.3f} {fb:11.3f} {fb - fa:14.4f}")
+            print(
+                f"  {label} vs {base}: largest entry difference {worst:.3f} points (tolerance 0.5)"
+            )
     ratios = [one[0] / two[0] for one, two in scaling]
     print(
         "\nthread scaling, retrofit skyhook sweep (9 points, default settings), wall 1 / 2 threads: "
