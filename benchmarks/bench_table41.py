@@ -132,8 +132,9 @@ def scaling_sweep(workers: int) -> float:
     controller = build_controller("skyhook", plant)
     damper, friction = build_damper(job, plant)
     t0, c0 = time.perf_counter(), time.process_time()
-    run_sweep(plant, grid, 0.2 * G, controller, damper, friction, workers=workers)
-    return time.perf_counter() - t0, time.process_time() - c0
+    res = run_sweep(plant, grid, 0.2 * G, controller, damper, friction, workers=workers)
+    wall = time.perf_counter() - t0
+    return wall, time.process_time() - c0, res.stats["stepping_s_all_threads"]
 
 
 def main() -> int:
@@ -233,10 +234,15 @@ def main() -> int:
     busy1 = statistics.median(one[1] / one[0] for one, _ in scaling)
     busy2 = statistics.median(two[1] / two[0] for _, two in scaling)
     cpu_ratio = statistics.median(two[1] / one[1] for one, two in scaling)
+    outside = statistics.median(1.0 - one[2] / one[0] for one, _ in scaling)
     print(
         f"  cores busy: {busy1:.2f} with 1 thread, {busy2:.2f} with 2; CPU-s with 2 threads over 1: "
         f"{cpu_ratio:.2f} (1.0: no contention cost; the wall ratio is bounded by the cores "
         "the machine gives)"
+    )
+    print(
+        f"  outside MuJoCo's rollout (Python between blocks, GIL held; 1 thread): "
+        f"{100 * outside:.1f} % of the wall"
     )
     print(
         f"  the machine now: 2 processes of the reference workload over 1: median "

@@ -62,7 +62,6 @@ from .errors import ParameterError
 from .excitation import Sine
 from .io import prepare_output_dir, save_figure, write_csv, write_json
 from .kernel import LOG_WIDTH
-from .metrics import single_bin_dft
 from .models import Plant
 from .simulation import Simulation, Trace
 
@@ -570,14 +569,7 @@ def measure_point(
     while True:
         block_start = sim.time
         trace = sim.step(nstep)
-        a0 = trace.floor_accel
-        floor_c = single_bin_dft(a0, trace.time, frequency_hz)
-        raw = {}
-        for ch in plant.channels:
-            signal = trace.sensordata[:, index[ch.name]]
-            if ch.absolute:
-                signal = signal + a0
-            raw[ch.name] = single_bin_dft(signal, trace.time, frequency_hz)
+        floor_c, raw = _block_amplitudes(trace, plant, index, frequency_hz)
         current = {k: abs(v) / abs(floor_c) for k, v in raw.items()}
         if block_start < measure_from:
             continue  # the fault is still taking effect
@@ -625,6 +617,28 @@ def measure_point(
                     final_state=(d.qpos.copy(), d.qvel.copy(), d.act.copy()),
                 )
         previous = current
+
+
+def _block_amplitudes(
+    trace: Trace, plant: Plant, index: dict[str, int], frequency_hz: float
+) -> tuple[complex, dict[str, complex]]:
+    """Complex amplitudes at the drive frequency of the floor and of every channel
+    (absolute ones with the floor added) over one block: ``metrics.single_bin_dft``
+    of each, with the block's phase vector computed once (one complex exponential
+    per sample instead of one per sample and channel: less GIL-held Python between
+    a thread's blocks)."""
+    a0 = trace.floor_accel
+    cols = [a0]
+    for ch in plant.channels:
+        signal = trace.sensordata[:, index[ch.name]]
+        cols.append(signal + a0 if ch.absolute else signal)
+    x = np.column_stack(cols)
+    x -= x.mean(axis=0)
+    phase = np.exp(-2j * np.pi * frequency_hz * trace.time)
+    amp = (2.0 / x.shape[0]) * np.einsum("i,ij->j", phase, x)  # a C loop, no BLAS threads
+    return complex(amp[0]), {
+        ch.name: complex(a) for ch, a in zip(plant.channels, amp[1:], strict=True)
+    }
 
 
 def _window_t(blocks: list[tuple[dict[str, complex], complex]]) -> dict[str, float]:
