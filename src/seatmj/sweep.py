@@ -173,8 +173,9 @@ least 0.5 s and 4 periods, each block's |T| against the previous one's within
 FAST_LINEAR_SETTINGS = SweepSettings(
     min_block_s=0.1, min_periods=1, rtol=2e-4, atol=1e-5, window_s=0.0, start="previous"
 )
-"""Issue 10's stepped sine: continuing from the previous frequency, blocks of 0.1 s
-and 1 period; faster on linear seats (see :class:`SweepSettings`)."""
+"""Issue 10's first-round stepped sine: continuing from the previous frequency, blocks
+of 0.1 s and 1 period, main's block-to-block rule; faster on linear seats (see
+:class:`SweepSettings`)."""
 
 
 @dataclass(frozen=True)
@@ -535,7 +536,9 @@ def measure_point(
     (``Fault.settled_s``) count towards settling.  With realistic (noisy) sensors
     a block's |T| scatters by the noise: once the block-to-block change is within
     ``NOISY_START_RTOL`` the blocks' complex amplitudes are averaged, and the
-    average must settle to ``NOISY_RTOL``.
+    average must settle to ``NOISY_RTOL``.  With ideal sensors |T| is measured
+    over windows of ``settings.window_s`` (see the module docstring); the
+    point's ``window`` trace, saturation and stroke are its last block's.
     """
     settings = effective_settings(settings, sensors)
     sim = Simulation(
