@@ -431,16 +431,13 @@ def _block_steps(frequency_hz: float, dt: float, settings: SweepSettings) -> int
 
 
 def _window_blocks(frequency_hz: float, dt: float, settings: SweepSettings) -> int:
-    """Blocks in an averaging window: the fewest whole blocks spanning ``window_s``."""
+    """Blocks in an averaging window: the fewest whole blocks spanning ``window_s``,
+    but no more than let two windows and ``settle_blocks - 1`` further blocks fit in
+    ``max_time_s`` (a short time limit shrinks the window, down to one block)."""
     block_s = _block_steps(frequency_hz, dt, settings) * dt
-    return max(1, math.ceil(settings.window_s / block_s - 1e-9))
-
-
-def least_time_s(frequency_hz: float, dt: float, settings: SweepSettings) -> float:
-    """Shortest simulated time the settling rule can take a point in [s]: two
-    windows, then ``settle_blocks - 1`` more blocks of agreement."""
-    n = _window_blocks(frequency_hz, dt, settings)
-    return (2 * n + settings.settle_blocks - 1) * _block_steps(frequency_hz, dt, settings) * dt
+    wanted = math.ceil(settings.window_s / block_s - 1e-9)
+    fits = math.floor((settings.max_time_s / block_s - settings.settle_blocks + 1) / 2 + 1e-9)
+    return max(1, min(wanted, fits))
 
 
 def bytes_per_step(model: mujoco.MjModel) -> int:
@@ -470,8 +467,7 @@ def check_sweep(
         )
     blocks = settings.settle_blocks + 1
     f_low = blocks * settings.min_periods / settings.max_time_s
-    slow = [f for f in freqs if least_time_s(float(f), dt, settings) > settings.max_time_s]
-    too_low = freqs[(freqs < f_low * (1 - 1e-12)) | np.isin(freqs, slow)]
+    too_low = freqs[freqs < f_low * (1 - 1e-12)]
     if too_low.size:
         raise ParameterError(
             f"drive frequency {too_low.min():g} Hz is below {f_low:g} Hz, the lowest the "
