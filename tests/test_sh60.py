@@ -289,7 +289,7 @@ def test_rocking_reductions_are_not_forced_equal(calibration_case):
 
 def test_timestep_convergence(calibration_case):
     """Test (f): halving the timestep (0.2 -> 0.1 ms) changes every entry by under 0.5
-    point (issue 10's budget; measured 0.07-0.17 point here, at most 0.21 over all five
+    point (issue 10's budget; measured 0.07-0.17 point here, at most 0.23 over all five
     conditions, experiments/timestep_convergence.py), and the rocking peak by under 0.1 %."""
     fine = vs.table_entries(vs.CALIBRATION_CONDITION, timestep_s=0.5 * sh60.CALIBRATED.timestep_s)
     for key in ("4p_vertical", "rocking_longitudinal", "rocking_vertical", "1p_vertical"):
