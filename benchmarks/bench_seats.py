@@ -2,7 +2,9 @@
 
 Prints, measured in one run (medians of interleaved repeats): the cost per
 step of a bare ``mj_step`` of each model and with its control callback
-(field off and skyhook for the retrofit), the wall time of one crash drop,
+(field off and skyhook for the retrofit), its timestep, the controlled step
+over the reference step (a bare ``mj_step`` of ``mjcf/sdof_seat.xml``, as in
+bench_table41.py's reference workload), the wall time of one crash drop,
 and the wall time a sweep and a drop spend recording to rerun relative to
 the run itself (target: recording adds at most 20 %).
 
@@ -25,6 +27,7 @@ from seatmj.controllers import FieldOff, Skyhook, Vlea
 from seatmj.crash import MreaSeat, crash_pulse, run_crash, sh60_crash_plant, stroke_target_for
 from seatmj.damper import MREA, MRDamper
 from seatmj.excitation import Sine
+from seatmj.models import model_file
 from seatmj.recording import record_crash, record_sweep
 from seatmj.sh60 import SH60Seat
 from seatmj.simulation import FRICTION_WIDTH_M_PER_S
@@ -71,10 +74,28 @@ def per_step(plant, controller, damper, excitation) -> tuple[float, float]:
     return statistics.median(a) / STEPS, statistics.median(b) / STEPS
 
 
+def reference_step_s() -> float:
+    """Median cost of one bare ``mj_step`` of ``mjcf/sdof_seat.xml`` [s] (the
+    reference step of bench_table41.py's reference workload)."""
+    m = mujoco.MjModel.from_xml_path(str(model_file("sdof_seat.xml")))
+    runs = []
+    for _ in range(REPEATS):
+        d = mujoco.MjData(m)
+        t = time.perf_counter()
+        mujoco.mj_step(m, d, nstep=STEPS)
+        runs.append(time.perf_counter() - t)
+    return statistics.median(runs) / STEPS
+
+
 def main() -> None:
     kernel.compiled_callback()
     exc = Sine(0.2 * 9.81, 9.0)
-    print(f"{'model':38s} {'bare us/step':>12s} {'callback us/step':>16s} {'ratio':>6s}")
+    ref = reference_step_s()
+    print(f"reference: bare mj_step of sdof_seat.xml {1e6 * ref:.2f} us")
+    print(
+        f"{'model':38s} {'dt [ms]':>7s} {'bare us/step':>12s} {'callback us/step':>16s} "
+        f"{'ratio':>6s} {'x reference':>11s}"
+    )
     un = SH60Seat("unmodified").build()
     re = SH60Seat("retrofit").build()
     sky = Skyhook.for_seat(re.supported_mass_kg, re.stiffness_n_per_m)
@@ -88,7 +109,11 @@ def main() -> None:
     ]
     for name, plant, ctl, damper in rows:
         bare, cb = per_step(plant, ctl, damper, exc if plant is not mrea else crash_pulse("severe"))
-        print(f"{name:38s} {1e6 * bare:12.2f} {1e6 * cb:16.2f} {cb / bare:6.2f}")
+        dt_ms = 1e3 * plant.model.opt.timestep
+        print(
+            f"{name:38s} {dt_ms:7.3f} {1e6 * bare:12.2f} {1e6 * cb:16.2f} {cb / bare:6.2f} "
+            f"{cb / ref:11.2f}"
+        )
 
     # one crash drop (wall time of the whole run_crash call)
     drops = []
