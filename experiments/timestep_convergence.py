@@ -6,10 +6,13 @@ For each condition the entries are measured at their own frequencies
 (``seatmj.sh60.CALIBRATED.timestep_s``) and at the given finer steps; the
 largest change of any entry is printed against issue 10's budget of 0.5
 points.  ``--timesteps`` lists the steps [s] (default: the default step and
-half of it).
+half of it).  ``--crash`` adds the SH-60 crash drops (``crash.sh60_crash_plant``
+takes the seat's step): field-off drops of four seat/occupant cases on the
+severe and medium pulses, their stroke, peak load factor, lumbar load,
+bottoming and handover speeds at every step.
 
     python experiments/timestep_convergence.py --out out/timestep_convergence
-    python experiments/timestep_convergence.py --timesteps 2e-4,1e-4,5e-5
+    python experiments/timestep_convergence.py --timesteps 2e-4,1e-4,5e-5 --crash
 """
 
 from __future__ import annotations
@@ -27,6 +30,42 @@ from seatmj.io import prepare_output_dir, write_json
 from seatmj.progress import Progress
 
 KEYS = ("4p_vertical", "rocking_longitudinal", "rocking_vertical", "1p_vertical")
+CRASH_CASES = (
+    ("retrofit", "50m", "lumped"),
+    ("unmodified", "95m", "lumped"),
+    ("retrofit", "95m", "biodynamic"),
+    ("retrofit", "5f", "lumped"),
+)
+CRASH_KEYS = (
+    "stroke_used_m",
+    "peak_load_factor_g",
+    "peak_lumbar_load_n",
+    "bottoming_speed_m_s",
+    "handover_speed_m_s",
+)
+
+
+def crash_summaries(steps) -> dict[str, dict[str, dict]]:
+    """``{case: {timestep: summary}}`` of field-off SH-60 drops at each step."""
+    from dataclasses import replace
+
+    from seatmj.controllers import FieldOff
+    from seatmj.crash import crash_pulse, run_crash, sh60_crash_plant
+    from seatmj.damper import MRDamper
+
+    out: dict[str, dict[str, dict]] = {}
+    for variant, occupant, model in CRASH_CASES:
+        for pulse in ("severe", "medium"):
+            row = {}
+            for dt in steps:
+                params = replace(sh60.CALIBRATED, timestep_s=dt)
+                plant = sh60_crash_plant(variant, occupant, occupant_model=model, params=params)
+                res = run_crash(plant, crash_pulse(pulse), FieldOff(), MRDamper())
+                row[f"{dt:g}"] = {k: res.summary[k] for k in (*CRASH_KEYS, "bottomed_out")}
+            out[f"{variant} {occupant} {model} {pulse}"] = row
+    return out
+
+
 BUDGET_POINTS = 0.5
 """Issue 10: halving the step changes every Table 4.1 entry by under 0.5 points."""
 
@@ -40,6 +79,7 @@ def main() -> int:
         help="comma list of timesteps [s], coarsest first (default: the model's and half)",
     )
     ap.add_argument("--conditions", default="all", help="comma list or 'all'")
+    ap.add_argument("--crash", action="store_true", help="also the SH-60 crash drops")
     args = ap.parse_args()
     try:
         steps = [float(x) for x in args.timesteps.split(",")]
@@ -79,9 +119,19 @@ def main() -> int:
         )
         worst[f"{a} -> {b}"] = diff
         print(f"largest entry change {a} s -> {b} s: {diff:.3f} points (budget {BUDGET_POINTS})")
+    crash = None
+    if args.crash:
+        crash = crash_summaries(steps)
+        print(f"\n{'crash drop':38s} {'quantity':20s} " + " ".join(f"{x:>10s}" for x in labels))
+        for case, row in crash.items():
+            for k in CRASH_KEYS:
+                vals = [row[lab][k] for lab in labels]
+                text = " ".join("      none" if v is None else f"{v:10.4g}" for v in vals)
+                print(f"{case:38s} {k:20s} {text}")
     write_json(
         out / "timestep_convergence.json",
         {
+            "crash": crash,
             "timesteps_s": steps,
             "conditions": conditions,
             "entries": entries,
