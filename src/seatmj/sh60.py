@@ -33,11 +33,11 @@ import mujoco
 import numpy as np
 from scipy.optimize import brentq
 
-from .controllers import ALPHA_VLEA
 from .damper import V_EPS_M_PER_S
 from .errors import ParameterError
 from .hardware import SH60_HARDWARE, SeatHardware
 from .kernel import KernelPorts
+from .laws import ALPHA_VLEA
 from .models import Channel, Plant, compile_spec, load_spec, model_file
 from .modes import modal_analysis
 from .occupants import (
@@ -61,7 +61,7 @@ the 50th male's test-stand dead weight (docs/physics.md 1.1, 6)."""
 
 VLEA_LOAD_FACTOR = ALPHA_VLEA
 """FLEA/VLEA stroking load in g of the effective seat mass (its home:
-``seatmj.controllers.ALPHA_VLEA``, Eq. 3.1)."""
+``seatmj.laws.ALPHA_VLEA``, Eq. 3.1)."""
 
 HANDOVER_FLOOR_G = SH60_HARDWARE.handover_floor_g
 """Floor input at which the spring cap bottoms [g] (``seatmj.hardware``)."""
@@ -255,11 +255,13 @@ class SeatParameters:
         zero_ok=True,
     )
     timestep_s: float = parameter(
-        1e-4,
+        2e-4,
         "s",
         "numerical",
-        "at twice this step the stiff roller contacts sustain a numerical limit cycle at "
-        "rest; halving it changes Table 4.1 entries by < 1 point (tests/test_sh60.py)",
+        "the largest step at which no constraint time constant (solref 0.4-0.5 ms) falls "
+        "under MuJoCo's 2 dt floor (docs/numerics.md 4); halving it changes every Table 4.1 "
+        "entry by < 0.25 point (experiments/timestep_convergence.py, tests/test_sh60.py); at "
+        "0.25 ms the floor softens the FLEA friction and the roller stops",
     )
 
     def __post_init__(self) -> None:
