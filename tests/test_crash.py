@@ -651,7 +651,7 @@ def test_sh60_seat_with_the_biodynamic_occupant_matches_the_chain_reference():
     the five-mass chain with the FLEA as a constant-force absorber on the 11.5 kg seat:
     the scipy reference above with a constant yield at the FLEA load and no viscous
     term.  Tolerances 3 % on the peak lumbar load and 3 mm on the stroke: the FLEA is a
-    regularized friction constraint (mujoco-notes.md), the reference a sharp tanh."""
+    regularized friction constraint (docs/numerics.md 3), the reference a sharp tanh."""
     from dataclasses import replace as dc_replace
 
     from seatmj import sh60

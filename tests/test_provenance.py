@@ -3,17 +3,31 @@ duplicates still written in more than one file, held equal to their one home."""
 
 from __future__ import annotations
 
+import argparse
 import dataclasses
 import importlib
 
 import numpy as np
 import pytest
 
-from seatmj import crash, hardware, laws, models, occupants, provenance, sh60
+from seatmj import (
+    crash,
+    defaults,
+    hardware,
+    iso2631,
+    laws,
+    models,
+    occupants,
+    provenance,
+    sh60,
+)
 from seatmj.cli import build_parser
+from seatmj.crash import CrashJob
 from seatmj.errors import ParameterError
 from seatmj.models import SdofSeat, load_spec, model_file
 from seatmj.parameters import Provenance, check_positive, parameter, prov, provenance_of, same_as
+from seatmj.ride import RideJob
+from seatmj.runners import SweepJob
 
 # --- the generated tables ------------------------------------------------------------
 
@@ -211,3 +225,34 @@ def test_duplicates_agree_with_their_home():
 def test_cli_defaults_come_from_the_constants():
     args = build_parser().parse_args(["crash", "--out", "unused"])
     assert args.stroke_m is hardware.AVAILABLE_STROKE_M
+
+
+def test_run_defaults_have_one_home():
+    """The jobs' and the CLI's defaults are seatmj.defaults' (docs: defaults.py), and the
+    ride's daily exposure is ISO 2631-1's reference day."""
+
+    def job_default(cls, name):
+        return {f.name: f.default for f in dataclasses.fields(cls)}[name]
+
+    parser = build_parser()
+    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+
+    def cli_default(command, dest):
+        return sub.choices[command].get_default(dest)
+
+    assert defaults.RIDE_EXPOSURE_H * 3600.0 == iso2631.EIGHT_HOURS_S
+    for cls in (SweepJob, RideJob):
+        assert job_default(cls, "occupant") == defaults.OCCUPANT
+        assert job_default(cls, "current_a") == defaults.TEST_STAND_CURRENT_A
+    assert job_default(CrashJob, "occupant") == cli_default("crash", "occupant")
+    assert job_default(CrashJob, "tau_ms") == cli_default("crash", "tau_ms")
+    assert job_default(SweepJob, "amplitude_g") == cli_default("sweep", "amplitude_g")
+    for command in ("sweep", "ride"):
+        assert cli_default(command, "current") == defaults.TEST_STAND_CURRENT_A
+    for field, dest in [
+        ("duration_s", "duration"),
+        ("settle_s", "settle"),
+        ("exposure_h", "exposure_h"),
+        ("csv_rate_hz", "csv_rate"),
+    ]:
+        assert job_default(RideJob, field) == cli_default("ride", dest)

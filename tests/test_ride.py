@@ -293,7 +293,7 @@ def test_skyhook_ride_matches_an_independent_integration():
     v_s v > 0, clipped between the off- and on-state forces of Eq. 4.3 (fits 4.1, 4.2;
     the monotone cubics make this the current inversion), else the off-state force;
     a0 and v0 the sampled floor, linearly interpolated.  Budget: the floor frame's
-    first-order error in dt (~0.3 % at 0.1 ms, mujoco-notes.md)."""
+    first-order error in dt (~0.3 % at 0.1 ms, docs/numerics.md 1)."""
     exc = CockpitSpectrum.flat_band(
         2e-5 * G * G,
         (1.0, 80.0),

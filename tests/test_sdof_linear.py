@@ -20,7 +20,7 @@ def test_stepped_sine_matches_analytic(zeta, occupant):
     """|T| within 1 % of sqrt((1+(2 zeta r)^2)/((1-r^2)^2+(2 zeta r)^2)) over 2-20 Hz.
 
     The 1 % budget: the floor-frame method with implicitfast is first order in
-    dt (0.26 % at 20 Hz and dt = 0.1 ms, mujoco-notes.md) plus the block
+    dt (0.26 % at 20 Hz and dt = 0.1 ms, docs/numerics.md 1) plus the block
     convergence tolerance (5e-4).
     """
     freqs = frequency_grid(2.0, 20.0, 14)

@@ -119,7 +119,7 @@ def test_retrofit_static_equilibrium(retrofit_50m):
     d.qpos[:] = plant.qpos0
     mujoco.mj_forward(m, d)
     # at rest the residual generalized forces M qacc are tiny against the weight:
-    # the FLEA's regularized friction creeps (~10 um/s, mujoco-notes.md), which
+    # the FLEA's regularized friction creeps (~10 um/s, docs/numerics.md 3), which
     # shows as a residual acceleration of the light cap-rotation dof, not as force
     residual = np.zeros(m.nv)
     mujoco.mj_mulM(m, d, residual, d.qacc)

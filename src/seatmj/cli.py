@@ -31,7 +31,7 @@ import math
 import sys
 from pathlib import Path
 
-from . import __version__
+from . import __version__, defaults
 from .errors import SeatmjError
 from .hardware import AVAILABLE_STROKE_M
 from .units import G
@@ -299,7 +299,9 @@ def _add_sweep(sub) -> None:
     _add_seat_args(p)
     p.add_argument("--control", default="off", help=_control_help("vibration"))
     _add_control_param(p)
-    p.add_argument("--current", type=finite, default=0.5, help="constant current [A]")
+    p.add_argument(
+        "--current", type=finite, default=defaults.TEST_STAND_CURRENT_A, help="constant current [A]"
+    )
     p.add_argument(
         "--zeta", type=finite, help="replace the off-state damping by this ratio (SDOF seat)"
     )
@@ -309,7 +311,9 @@ def _add_sweep(sub) -> None:
         default=None,
         help="seat Coulomb friction [N] (SDOF seat; default: none)",
     )
-    p.add_argument("--amplitude-g", type=finite, default=0.2, help="floor amplitude [g]")
+    p.add_argument(
+        "--amplitude-g", type=finite, default=defaults.SWEEP_AMPLITUDE_G, help="floor amplitude [g]"
+    )
     p.add_argument("--fmin", type=finite, default=2.0, help="lowest frequency [Hz]")
     p.add_argument("--fmax", type=finite, default=20.0, help="highest frequency [Hz]")
     p.add_argument("--points", type=count, default=30, help="log-spaced frequencies")
@@ -404,7 +408,9 @@ def _add_ride(sub) -> None:
     p = sub.add_parser("ride", help="ISO 2631-1 ride comfort under cockpit vibration")
     _add_seat_args(p)
     p.add_argument("--control", default="off", help=_control_help("vibration", custom=False))
-    p.add_argument("--current", type=finite, default=0.5, help="constant current [A]")
+    p.add_argument(
+        "--current", type=finite, default=defaults.TEST_STAND_CURRENT_A, help="constant current [A]"
+    )
     p.add_argument("--zeta", type=finite, help="replace the off-state damping by this ratio")
     p.add_argument("--friction", type=finite, default=None, help="seat Coulomb friction [N]")
     p.add_argument("--timestep", type=finite, default=None, help="integration step [s]")
@@ -424,10 +430,24 @@ def _add_ride(sub) -> None:
         "--psd-file", type=Path, default=None, help="random PSD CSV: frequency_hz,psd_g2_per_hz"
     )
     p.add_argument("--seed", type=int, default=0, help="seed of the random phases")
-    p.add_argument("--duration", type=finite, default=60.0, help="assessed duration [s]")
-    p.add_argument("--settle", type=finite, default=2.0, help="unassessed start [s]")
-    p.add_argument("--exposure-h", type=finite, default=8.0, help="daily exposure for A(8) [h]")
-    p.add_argument("--csv-rate", type=finite, default=1000.0, help="ride.csv sample rate [Hz]")
+    p.add_argument(
+        "--duration", type=finite, default=defaults.RIDE_DURATION_S, help="assessed duration [s]"
+    )
+    p.add_argument(
+        "--settle", type=finite, default=defaults.RIDE_SETTLE_S, help="unassessed start [s]"
+    )
+    p.add_argument(
+        "--exposure-h",
+        type=finite,
+        default=defaults.RIDE_EXPOSURE_H,
+        help="daily exposure for A(8) [h]",
+    )
+    p.add_argument(
+        "--csv-rate",
+        type=finite,
+        default=defaults.RIDE_CSV_RATE_HZ,
+        help="ride.csv sample rate [Hz]",
+    )
     _add_fault_args(p)
     add_output_args(p, "ride", rrd=False)
     p.set_defaults(func=_cmd_ride)
@@ -477,7 +497,7 @@ def _vibration_seat_options(args) -> dict:
     as job fields (``SweepJob``, ``RideJob``)."""
     return {
         "seat": args.seat,
-        "occupant": args.occupant or ("50m" if args.mass is None else None),
+        "occupant": args.occupant or (defaults.OCCUPANT if args.mass is None else None),
         "mass_kg": args.mass,
         "control": args.control,
         "current_a": args.current,
@@ -540,7 +560,7 @@ def _cmd_modes(args) -> int:
     check_applicable(args)
     job = runners.SweepJob(
         seat=args.seat,
-        occupant=args.occupant if args.occupant or args.mass else "50m",
+        occupant=args.occupant if args.occupant or args.mass else defaults.OCCUPANT,
         mass_kg=args.mass,
         cushion=args.cushion,
         frequencies_hz=(1.0,),
@@ -590,7 +610,7 @@ def _add_crash(sub) -> None:
         + " (vibration laws: the retrofit, default off)",
     )
     _add_control_param(p)
-    p.add_argument("--occupant", default="50m", help="occupant preset: 5f, 50m, 95m")
+    p.add_argument("--occupant", default=defaults.OCCUPANT, help="occupant preset: 5f, 50m, 95m")
     p.add_argument(
         "--occupant-model",
         default=None,
@@ -615,7 +635,9 @@ def _add_crash(sub) -> None:
         default="60",
         help="SAE J211 filter class for --pulse-file (default 60; 'none': unfiltered)",
     )
-    p.add_argument("--tau-ms", type=finite, default=0.0, help="lag on the desired force [ms]")
+    p.add_argument(
+        "--tau-ms", type=finite, default=defaults.CRASH_LAG_MS, help="lag on the desired force [ms]"
+    )
     p.add_argument(
         "--stroke-m", type=finite, default=AVAILABLE_STROKE_M, help="available stroke [m]"
     )

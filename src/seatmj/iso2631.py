@@ -29,8 +29,9 @@ exactly; :meth:`Weighting.sos` realizes each factor as one second-order
 section by the bilinear transform at a sample rate ``fs``, for
 ``scipy.signal.sosfilt``.  Without prewarping the bilinear transform maps
 analog ``f`` to digital ``(fs/pi) arctan(pi f / fs)``; the relative error of
-the gain is of order ``(pi f / fs)^2``, 3e-4 at 100 Hz for the 10 kHz of a
-0.1 ms time step (``tests/test_iso2631.py`` holds it to the analog response).
+the gain is about ``(pi f / fs)^2 / 3``: 3e-4 at 100 Hz for the 10 kHz of a
+0.1 ms time step, 1.3e-3 for the 5 kHz of the SH-60 seat's 0.2 ms step
+(``tests/test_iso2631.py`` holds it to the analog response).
 
 The ``phonometry`` package implements the same weightings but needs
 Python >= 3.13; seatmj's floor is 3.10, so they are written here with scipy.

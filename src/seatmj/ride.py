@@ -25,10 +25,17 @@ import numpy as np
 from scipy.interpolate import PchipInterpolator
 
 from . import iso2631
+from .defaults import (
+    OCCUPANT,
+    RIDE_CSV_RATE_HZ,
+    RIDE_DURATION_S,
+    RIDE_EXPOSURE_H,
+    RIDE_SETTLE_S,
+    TEST_STAND_CURRENT_A,
+)
 from .errors import ParameterError
 from .excitation import CockpitSpectrum, cockpit_preset
 from .faults import Fault
-from .laws import TEST_STAND_CURRENT_A
 from .models import Plant
 from .progress import Progress
 from .runners import SweepJob, build_controller, build_damper, build_plant
@@ -61,7 +68,7 @@ class RideJob:
     """
 
     seat: str = "sdof"
-    occupant: str | None = "50m"
+    occupant: str | None = OCCUPANT
     mass_kg: float | None = None
     control: str | None = None
     current_a: float = TEST_STAND_CURRENT_A
@@ -71,10 +78,10 @@ class RideJob:
     timestep_s: float | None = None
     seat_params: SeatParameters | None = None
     excitation: CockpitSpectrum | None = None
-    duration_s: float = 60.0
-    settle_s: float = 2.0
-    exposure_h: float = 8.0
-    csv_rate_hz: float = 1000.0
+    duration_s: float = RIDE_DURATION_S
+    settle_s: float = RIDE_SETTLE_S
+    exposure_h: float = RIDE_EXPOSURE_H
+    csv_rate_hz: float = RIDE_CSV_RATE_HZ
     faults: tuple[Fault, ...] = ()
     sensors: str = "ideal"
     sensor_seed: int = 0

@@ -12,9 +12,10 @@ from dataclasses import asdict, dataclass, replace
 
 from . import laws
 from .damper import MRDamper
+from .defaults import OCCUPANT, SWEEP_AMPLITUDE_G, TEST_STAND_CURRENT_A
 from .errors import ParameterError
 from .faults import Fault, check_faults
-from .laws import TEST_STAND_CURRENT_A, VIBRATION, Law
+from .laws import VIBRATION, Law
 from .models import Plant, SdofSeat
 from .modes import modal_analysis
 from .occupants import get_occupant
@@ -53,7 +54,7 @@ class SweepJob:
     """
 
     seat: str = "sdof"
-    occupant: str | None = "50m"
+    occupant: str | None = OCCUPANT
     mass_kg: float | None = None
     control: str | None = None
     control_params: tuple[tuple[str, float], ...] = ()
@@ -61,7 +62,7 @@ class SweepJob:
     zeta: float | None = None
     friction_n: float | None = None
     cushion: bool = False
-    amplitude_g: float = 0.2
+    amplitude_g: float = SWEEP_AMPLITUDE_G
     frequencies_hz: tuple[float, ...] = ()
     timestep_s: float | None = None
     seat_params: SeatParameters | None = None

@@ -67,7 +67,7 @@ from .simulation import Simulation, Trace
 MIN_STEPS_PER_PERIOD = 100
 """Fewest integration steps per drive period [-].  Nyquist needs 2; the
 floor-frame method's |T| error is first order, about 1.3 f dt (0.26 % at
-20 Hz and 0.1 ms, mujoco-notes.md), so 100 steps keep it near 1.3 %, inside
+20 Hz and 0.1 ms, docs/numerics.md 1), so 100 steps keep it near 1.3 %, inside
 the 2 % budget of the scipy reference tests."""
 MAX_POINTS = 1000
 """Most drive frequencies in one sweep [-] (a duration budget: each point is a run)."""

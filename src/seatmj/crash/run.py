@@ -12,6 +12,7 @@ from scipy.optimize import brentq
 from .. import laws
 from ..criteria import PULSE_CFC
 from ..damper import MREA, MRDamper
+from ..defaults import CRASH_LAG_MS, OCCUPANT
 from ..errors import ParameterError, SeatmjError
 from ..excitation import TriangularPulse
 from ..faults import check_faults
@@ -185,7 +186,7 @@ class CrashJob:
 
     seat: str = "mrea"
     control: str | None = None
-    occupant: str = "50m"
+    occupant: str = OCCUPANT
     occupant_model: str | None = None
     pulse: str | None = "severe"
     sink_rate: float | None = None
@@ -193,7 +194,7 @@ class CrashJob:
     pulse_file: str | None = None
     shape: str | None = None
     pulse_cfc: float | None = PULSE_CFC
-    tau_ms: float = 0.0
+    tau_ms: float = CRASH_LAG_MS
     stroke_m: float = AVAILABLE_STROKE_M
     cla_z: float | None = None
     control_params: tuple = ()

@@ -10,6 +10,7 @@ import numpy as np
 
 from .. import kernel
 from ..biodynamic import HELMET_KG, TORSO_EQUIPMENT_KG, BiodynamicOccupant
+from ..defaults import OCCUPANT
 from ..errors import ParameterError
 from ..hardware import AVAILABLE_STROKE_M
 from ..kernel import KernelPorts
@@ -91,7 +92,7 @@ class MreaSeat:
             (the occupant can lift off); False: the two-sided element as printed.
     """
 
-    occupant: str = "50m"
+    occupant: str = OCCUPANT
     occupant_model: str = "biodynamic"
     stroke_m: float = AVAILABLE_STROKE_M
     timestep_s: float = 2e-5
@@ -217,7 +218,7 @@ CRASH_HELD_JOINTS = ("seat_x", "seat_pitch", "crossbeam_pitch")
 
 def sh60_crash_plant(
     variant: str,
-    occupant: str = "50m",
+    occupant: str = OCCUPANT,
     stroke_m: float | None = None,
     occupant_model: str = "lumped",
     params=None,

@@ -11,12 +11,9 @@ import math
 from dataclasses import dataclass
 from typing import ClassVar
 
+from ..defaults import TEST_STAND_CURRENT_A
 from ..errors import ParameterError
 from .base import CURRENT, VIBRATION, Law, compiled_law
-
-TEST_STAND_CURRENT_A = 0.5
-"""The constant-current law's default coil current: the test stand's 0.5 A
-(docs/physics.md 4) [A]."""
 
 
 class VibrationLaw(Law):
