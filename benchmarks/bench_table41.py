@@ -19,7 +19,9 @@ runs the whole table), on the current SH-60 model, once per variant
 * ``new``: the defaults (the model's 0.2 ms step, ``SweepSettings()``: 2 s
   averaging windows within 5e-4 + 1e-4);
 * ``main-rule``: main's rule at the model's 0.2 ms step (the step's share);
-* ``fast-linear``: ``FAST_LINEAR_SETTINGS`` at the model's step.
+* ``fast-linear``: ``FAST_LINEAR_SETTINGS`` at the model's step;
+* ``new-continue``: the defaults, each frequency continuing from the previous
+  one's state (``start="previous"``, a shaker's stepped sine).
 
 Printed: each in reference workloads, its ratio to the first, the Table 4.1
 entries and their differences from the first in points.
@@ -41,6 +43,7 @@ import statistics
 import subprocess
 import sys
 import time
+from dataclasses import replace
 
 import mujoco
 
@@ -68,6 +71,7 @@ VARIANTS = {
     "new": (SweepSettings(), None),
     "main-rule": (MAIN_SETTINGS, None),
     "fast-linear": (FAST_LINEAR_SETTINGS, None),
+    "new-continue": (replace(SweepSettings(), start="previous"), None),
 }
 
 
