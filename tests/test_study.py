@@ -65,6 +65,10 @@ def executors():
         "process-1": (study.process_executor(1), 1),
         "process-2": (study.process_executor(2), 2),
     }
+    for ex, workers in pools.values():
+        # start every worker before a study runs: a pool starts its processes on demand, and
+        # a worker still importing seatmj when a short study ends has run none of its cases
+        list(ex.map(time.sleep, [2.0] * workers))
     dask = None
     try:
         import distributed  # noqa: F401
