@@ -17,9 +17,11 @@ from seatmj import cli, laws
 from seatmj.crash import MreaSeat, crash_pulse, run_crash
 from seatmj.damper import MREA, MRDamper
 from seatmj.errors import ParameterError, SimulationError
-from seatmj.excitation import LogSweep, Sine
+from seatmj.excitation import LogSweep, Sine, cockpit_preset
 from seatmj.laws import ConstantYield, Skyhook
+from seatmj.ride import RideJob, run_ride
 from seatmj.simulation import Simulation
+from seatmj.study import flatten
 
 from .conftest import A_02G, assert_dissipative
 
@@ -121,6 +123,29 @@ def test_sweep_cli_runs_a_user_law_and_records_its_parameters(tmp_path):
     assert user["control_params"] == [["c_sky", c_sky]]
     for ch, values in built_in["transmissibility"].items():
         np.testing.assert_allclose(user["transmissibility"][ch], values, rtol=1e-9)
+
+
+def test_ride_runs_a_user_law_as_the_built_in(tmp_path):
+    """A ride with the user's skyhook at the built-in gain is the built-in skyhook's ride
+    (the issue's 1e-9 relative on every metric); the CLI takes ``--control-param`` too."""
+    exc = cockpit_preset("sh60-illustrative")
+    base = dict(seat="sdof", excitation=exc, duration_s=1.0, settle_s=0.5)
+    built_in = run_ride(RideJob(control="skyhook", **base))
+    c_sky = built_in.config["controller"]["params"][0]
+    spec = f"{_law_file(tmp_path, SKYHOOK)}:force"
+    user = run_ride(RideJob(control=spec, control_params=(("c_sky", c_sky),), **base))
+    assert user.config["controller"]["param_names"] == ["c_sky"]
+    flat_b, flat_u = flatten(built_in.metrics), flatten(user.metrics)
+    assert flat_u.keys() == flat_b.keys()
+    for key, value in flat_b.items():
+        if isinstance(value, float):
+            assert flat_u[key] == pytest.approx(value, rel=1e-9, abs=1e-12), key
+    out = tmp_path / "cli"
+    argv = ["ride", "--seat", "sdof", "--duration", "0.5", "--settle", "0.2", "--quiet"]
+    argv += ["--control", spec, "--control-param", f"c_sky={c_sky!r}", "--out", str(out)]
+    assert cli.main(argv) == 0
+    payload = json.loads((out / "ride.json").read_text())
+    assert payload["config"]["controller"]["param_names"] == ["c_sky"]
 
 
 def test_crash_cli_runs_a_user_load_law(tmp_path):

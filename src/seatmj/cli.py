@@ -407,7 +407,8 @@ def _pair(text: str, what: str) -> tuple[float, float]:
 def _add_ride(sub) -> None:
     p = sub.add_parser("ride", help="ISO 2631-1 ride comfort under cockpit vibration")
     _add_seat_args(p)
-    p.add_argument("--control", default="off", help=_control_help("vibration", custom=False))
+    p.add_argument("--control", default="off", help=_control_help("vibration"))
+    _add_control_param(p)
     p.add_argument(
         "--current", type=finite, default=defaults.TEST_STAND_CURRENT_A, help="constant current [A]"
     )
@@ -516,6 +517,7 @@ def _cmd_ride(args) -> int:
     check_applicable(args)
     job = RideJob(
         **_vibration_seat_options(args),
+        control_params=_control_params(args),
         excitation=_ride_excitation(args),
         duration_s=args.duration,
         settle_s=args.settle,
@@ -672,13 +674,12 @@ def _known_crash_control(args) -> None:
 # --- control laws: choices and help from the one registry (seatmj.laws) ------------
 
 
-def _control_help(*families: str, custom: bool = True) -> str:
+def _control_help(*families: str) -> str:
     """``--control``'s help: the registered laws of ``families`` and a user's own."""
     from . import laws
 
     parts = [f"{family}: {laws.help_text(family)}" for family in families]
-    if custom:
-        parts.append("or a user's law path/to/file.py:function (docs/custom_law.md)")
+    parts.append("or a user's law path/to/file.py:function (docs/custom_law.md)")
     return "; ".join(parts)
 
 

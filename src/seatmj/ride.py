@@ -56,8 +56,8 @@ class RideJob:
     """A ride-comfort run as the user describes it.
 
     Attributes:
-        seat, occupant, mass_kg, control, current_a, zeta, friction_n, cushion,
-            timestep_s, seat_params: as in :class:`seatmj.runners.SweepJob`.
+        seat, occupant, mass_kg, control, control_params, current_a, zeta, friction_n,
+            cushion, timestep_s, seat_params: as in :class:`seatmj.runners.SweepJob`.
         excitation: the cockpit floor vibration; None: ``sh60-illustrative``.
         duration_s: assessed duration [s].
         settle_s: simulated before the assessed window, not assessed [s].
@@ -71,6 +71,7 @@ class RideJob:
     occupant: str | None = OCCUPANT
     mass_kg: float | None = None
     control: str | None = None
+    control_params: tuple[tuple[str, float], ...] = ()
     current_a: float = TEST_STAND_CURRENT_A
     zeta: float | None = None
     friction_n: float | None = None
@@ -104,6 +105,7 @@ class RideJob:
             occupant=self.occupant,
             mass_kg=self.mass_kg,
             control=self.control,
+            control_params=self.control_params,
             current_a=self.current_a,
             zeta=self.zeta,
             friction_n=self.friction_n,
@@ -155,7 +157,9 @@ def run_ride(job: RideJob, progress: bool = False) -> RideResult:
     """Run a ride job and return its result (configuration, metrics and signals)."""
     seat_job = job.seat_job()
     plant = build_plant(seat_job)
-    controller = build_controller(seat_job.control_name, plant, job.current_a)
+    controller = build_controller(
+        seat_job.control_name, plant, job.current_a, seat_job.control_params
+    )
     damper, friction = build_damper(seat_job, plant)
     dt = float(plant.model.opt.timestep)
     fs = 1.0 / dt
@@ -243,7 +247,11 @@ def run_ride(job: RideJob, progress: bool = False) -> RideResult:
     config.update(
         control=seat_job.control_name,
         supported_mass_kg=plant.supported_mass_kg,
-        controller={"name": controller.name, "params": list(controller.params())},
+        controller={
+            "name": controller.name,
+            "params": list(controller.params()),
+            **({"param_names": [n for n, _ in job.control_params]} if job.control_params else {}),
+        },
         damper=asdict(damper),
         excitation=cockpit.describe(),
         duration_s=job.duration_s,
