@@ -71,6 +71,7 @@ def run(argv: list[str], out: Path, marker: str):
 SWEEP_OPTIONS = {
     "--mass": number(40.0, 120.0),
     "--current": number(0.0, 1.5),
+    "--hook-zeta": number(0.1, 3.0),
     "--zeta": number(0.05, 1.0),
     "--friction": number(0.0, 80.0),
     "--amplitude-g": number(0.1, 0.4),

@@ -9,6 +9,7 @@ that its files survive interruption.
 from __future__ import annotations
 
 import json
+import math
 import os
 import signal
 import subprocess
@@ -21,7 +22,8 @@ import pytest
 
 from seatmj import cli, study
 from seatmj.crash import CrashJob, run_crash_job
-from seatmj.runners import SweepJob, run_sweep_job
+from seatmj.errors import ParameterError
+from seatmj.runners import SweepJob, build_plant, job_controller, run_sweep_job
 
 try:
     import tomllib
@@ -394,3 +396,28 @@ def test_study_faults_reach_the_run():
 def test_sweep_study_faults_reach_the_job():
     job = study.make_job("sweep", {"faults": ["power-loss@0.5"], "frequencies_hz": [4.0]})
     assert [f.spec() for f in job.faults] == ["power-loss@0.5"]
+
+
+def test_a_study_samples_the_hook_gain():
+    """``hook_zeta`` (Eq. 4.5: ``C = 2 zeta omega_n M``) is a numeric field a study can
+    sample; a case's skyhook gain is Eq. 4.5's at that zeta, and the case is the sweep of a
+    seat with that skyhook law."""
+    spec = study.parse_study(
+        {
+            "kind": "sweep",
+            "base": {"seat": "sdof", "control": "skyhook", "frequencies_hz": [4.3]},
+            "sample": {"n": 2, "seed": 3, "hook_zeta": [0.5, 2.0]},
+        }
+    )
+    for case in spec.cases():
+        zeta = case.inputs["hook_zeta"]
+        job = study.make_job("sweep", case.inputs)
+        plant = build_plant(job)
+        law = job_controller(job, plant)
+        m, k = plant.supported_mass_kg, plant.stiffness_n_per_m
+        assert law.c_sky == pytest.approx(2.0 * zeta * math.sqrt(k / m) * m, rel=1e-12)
+        ref = run_sweep_job(job)
+        record = study.run_case("sweep", case.id, case.inputs)
+        assert record["metrics"]["transmissibility.seat_z.0"] == ref.transmissibility["seat_z"][0]
+    with pytest.raises(ParameterError, match="hook damping ratio must be positive"):
+        SweepJob(control="skyhook", hook_zeta=0.0, frequencies_hz=(4.0,))

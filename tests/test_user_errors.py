@@ -384,6 +384,8 @@ def test_8_library_runs_log_mujoco_warnings_too(tmp_path, monkeypatch, caplog):
     "args, message",
     [
         ([*SDOF, "--control", "skyhook", "--current", "1", "--frequencies", "5"], "--current"),
+        ([*SDOF, "--control", "constant", "--hook-zeta", "2", "--frequencies", "5"], "--hook-zeta"),
+        ([*SDOF, "--control", "skyhook", "--hook-zeta", "0", "--frequencies", "5"], "hook damping"),
         ([*SDOF, "--fmin", "3", "--frequencies", "5"], "--fmin does not apply"),
         (["sweep", "--seat", "retrofit", "--friction", "10", "--frequencies", "5"], "--friction"),
         (["sweep", "--seat", "unmodified", "--control", "skyhook"], "no MR damper"),

@@ -170,6 +170,11 @@ NOT_APPLICABLE = {
             lambda a: a.control == "constant",
             "--current applies only with --control constant",
         ),
+        (
+            "hook_zeta",
+            lambda a: a.control in ("skyhook", "groundhook"),
+            "--hook-zeta applies only with --control skyhook or groundhook",
+        ),
         ("fmin", lambda a: not a.frequencies, "--fmin does not apply with --frequencies"),
         ("fmax", lambda a: not a.frequencies, "--fmax does not apply with --frequencies"),
         ("points", lambda a: not a.frequencies, "--points does not apply with --frequencies"),
@@ -303,6 +308,12 @@ def _add_sweep(sub) -> None:
         "--current", type=finite, default=defaults.TEST_STAND_CURRENT_A, help="constant current [A]"
     )
     p.add_argument(
+        "--hook-zeta",
+        type=finite,
+        default=defaults.HOOK_ZETA,
+        help="damping ratio of the skyhook/groundhook gain 2 zeta omega_n M (Eq. 4.5)",
+    )
+    p.add_argument(
         "--zeta", type=finite, help="replace the off-state damping by this ratio (SDOF seat)"
     )
     p.add_argument(
@@ -412,6 +423,12 @@ def _add_ride(sub) -> None:
     p.add_argument(
         "--current", type=finite, default=defaults.TEST_STAND_CURRENT_A, help="constant current [A]"
     )
+    p.add_argument(
+        "--hook-zeta",
+        type=finite,
+        default=defaults.HOOK_ZETA,
+        help="damping ratio of the skyhook/groundhook gain 2 zeta omega_n M (Eq. 4.5)",
+    )
     p.add_argument("--zeta", type=finite, help="replace the off-state damping by this ratio")
     p.add_argument("--friction", type=finite, default=None, help="seat Coulomb friction [N]")
     p.add_argument("--timestep", type=finite, default=None, help="integration step [s]")
@@ -502,6 +519,7 @@ def _vibration_seat_options(args) -> dict:
         "mass_kg": args.mass,
         "control": args.control,
         "current_a": args.current,
+        "hook_zeta": args.hook_zeta,
         "zeta": args.zeta,
         "friction_n": args.friction,
         "cushion": args.cushion,

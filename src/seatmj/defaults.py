@@ -15,6 +15,10 @@ SWEEP_AMPLITUDE_G = 0.2
 TEST_STAND_CURRENT_A = 0.5
 """The constant-current law's coil current: the test stand's 0.5 A (docs/physics.md 4) [A]."""
 
+HOOK_ZETA = 1.0
+"""Damping ratio of the skyhook and groundhook gains, ``C = 2 zeta omega_n M`` (Eq. 4.5):
+the dissertation's zeta_sky = 1 [-]."""
+
 RIDE_DURATION_S = 60.0
 """Assessed duration of a ride run [s]."""
 

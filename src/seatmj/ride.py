@@ -26,6 +26,7 @@ from scipy.interpolate import PchipInterpolator
 
 from . import iso2631
 from .defaults import (
+    HOOK_ZETA,
     OCCUPANT,
     RIDE_CSV_RATE_HZ,
     RIDE_DURATION_S,
@@ -38,7 +39,7 @@ from .excitation import CockpitSpectrum, cockpit_preset
 from .faults import Fault
 from .models import Plant
 from .progress import Progress
-from .runners import SweepJob, build_controller, build_damper, build_plant
+from .runners import SweepJob, build_damper, build_plant, job_controller
 from .sensors import sensor_model
 from .sh60 import SeatParameters
 from .simulation import Simulation
@@ -56,8 +57,9 @@ class RideJob:
     """A ride-comfort run as the user describes it.
 
     Attributes:
-        seat, occupant, mass_kg, control, control_params, current_a, zeta, friction_n,
-            cushion, timestep_s, seat_params: as in :class:`seatmj.runners.SweepJob`.
+        seat, occupant, mass_kg, control, control_params, current_a, hook_zeta, zeta,
+            friction_n, cushion, timestep_s, seat_params: as in
+            :class:`seatmj.runners.SweepJob`.
         excitation: the cockpit floor vibration; None: ``sh60-illustrative``.
         duration_s: assessed duration [s].
         settle_s: simulated before the assessed window, not assessed [s].
@@ -73,6 +75,7 @@ class RideJob:
     control: str | None = None
     control_params: tuple[tuple[str, float], ...] = ()
     current_a: float = TEST_STAND_CURRENT_A
+    hook_zeta: float = HOOK_ZETA
     zeta: float | None = None
     friction_n: float | None = None
     cushion: bool = False
@@ -107,6 +110,7 @@ class RideJob:
             control=self.control,
             control_params=self.control_params,
             current_a=self.current_a,
+            hook_zeta=self.hook_zeta,
             zeta=self.zeta,
             friction_n=self.friction_n,
             cushion=self.cushion,
@@ -157,9 +161,7 @@ def run_ride(job: RideJob, progress: bool = False) -> RideResult:
     """Run a ride job and return its result (configuration, metrics and signals)."""
     seat_job = job.seat_job()
     plant = build_plant(seat_job)
-    controller = build_controller(
-        seat_job.control_name, plant, job.current_a, seat_job.control_params
-    )
+    controller = job_controller(seat_job, plant)
     damper, friction = build_damper(seat_job, plant)
     dt = float(plant.model.opt.timestep)
     fs = 1.0 / dt

@@ -12,7 +12,7 @@ from dataclasses import asdict, dataclass, replace
 
 from . import laws
 from .damper import MRDamper
-from .defaults import OCCUPANT, SWEEP_AMPLITUDE_G, TEST_STAND_CURRENT_A
+from .defaults import HOOK_ZETA, OCCUPANT, SWEEP_AMPLITUDE_G, TEST_STAND_CURRENT_A
 from .errors import ParameterError
 from .faults import Fault, check_faults
 from .laws import VIBRATION, Law
@@ -41,6 +41,8 @@ class SweepJob:
             ``path/to/file.py:function`` (docs/custom_law.md); None: field off.
         control_params: a user's law's ``(name, value)`` parameters, in order.
         current_a: current of the constant-current law [A].
+        hook_zeta: damping ratio of the skyhook/groundhook gain ``2 zeta omega_n M``
+            (Eq. 4.5) [-].
         zeta: off-state viscous damping ratio replacing the damper's [-].
         friction_n: seat Coulomb friction [N].
         cushion: add the soft cushion (multibody seats).
@@ -59,6 +61,7 @@ class SweepJob:
     control: str | None = None
     control_params: tuple[tuple[str, float], ...] = ()
     current_a: float = TEST_STAND_CURRENT_A
+    hook_zeta: float = HOOK_ZETA
     zeta: float | None = None
     friction_n: float | None = None
     cushion: bool = False
@@ -71,7 +74,15 @@ class SweepJob:
     sensor_seed: int = 0
 
     def __post_init__(self) -> None:
-        for name in ("mass_kg", "current_a", "zeta", "friction_n", "amplitude_g", "timestep_s"):
+        for name in (
+            "mass_kg",
+            "current_a",
+            "hook_zeta",
+            "zeta",
+            "friction_n",
+            "amplitude_g",
+            "timestep_s",
+        ):
             value = getattr(self, name)
             if value is not None and not math.isfinite(value):
                 raise ParameterError(f"{name} must be a finite number, got {value}")
@@ -98,6 +109,8 @@ class SweepJob:
                 )
         if not 0.0 <= self.current_a <= 1.5:
             raise ParameterError(f"current must be within 0-1.5 A, got {self.current_a}")
+        if not self.hook_zeta > 0:
+            raise ParameterError(f"hook damping ratio must be positive, got {self.hook_zeta}")
         if self.zeta is not None and not self.zeta >= 0:
             raise ParameterError(f"damping ratio must be >= 0, got {self.zeta}")
         if self.friction_n is not None and not self.friction_n >= 0:
@@ -145,12 +158,21 @@ def build_controller(
     current_a: float = TEST_STAND_CURRENT_A,
     params=(),
     family: str = VIBRATION,
+    hook_zeta: float = HOOK_ZETA,
 ) -> Law:
     """A law by name (``seatmj.laws.REGISTRY``; hook gains from the plant, Eq. 4.5), or a
     user's ``path/to/file.py:function`` with its ``(name, value)`` parameters."""
     if laws.is_custom_spec(name):
         return laws.custom(name, family=family, params=params)
-    return laws.get(name, family).for_plant(plant, current_a)
+    return laws.get(name, family).for_plant(plant, current_a, hook_zeta)
+
+
+def job_controller(job: SweepJob, plant: Plant) -> Law:
+    """The law a job names, built for ``plant`` with the job's current, hook damping ratio
+    and user parameters (sweeps, rides and studies build it here)."""
+    return build_controller(
+        job.control_name, plant, job.current_a, job.control_params, hook_zeta=job.hook_zeta
+    )
 
 
 def build_damper(job: SweepJob, plant: Plant) -> tuple[MRDamper, float]:
@@ -176,7 +198,7 @@ def run_sweep_job(
 ) -> SweepResult:
     """Run a sweep job and return its result (configuration included)."""
     plant = build_plant(job)
-    controller = build_controller(job.control_name, plant, job.current_a, job.control_params)
+    controller = job_controller(job, plant)
     damper, friction = build_damper(job, plant)
     config = asdict(job)
     if job.seat_params is not None:

@@ -66,7 +66,7 @@ from .crash import CrashJob, run_crash_job
 from .errors import ParameterError, SeatmjError
 from .faults import parse_faults
 from .io import _jsonable, atomic_write, prepare_output_dir, write_json
-from .runners import SweepJob, build_controller, build_damper, build_plant
+from .runners import SweepJob, build_damper, build_plant, job_controller
 from .sh60 import CALIBRATED, SeatParameters
 from .sweep import run_sweep
 from .units import G
@@ -375,7 +375,7 @@ def _sweep_metrics(job) -> tuple[dict, dict]:
     if key not in _PLANTS:
         _PLANTS[key] = build_plant(job)
     plant = _bounded(_PLANTS)[key]
-    controller = build_controller(job.control_name, plant, job.current_a)
+    controller = job_controller(job, plant)
     damper, friction = build_damper(job, plant)
     # one process per case: the frequencies run one after the other
     result = run_sweep(

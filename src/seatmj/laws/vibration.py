@@ -11,7 +11,7 @@ import math
 from dataclasses import dataclass
 from typing import ClassVar
 
-from ..defaults import TEST_STAND_CURRENT_A
+from ..defaults import HOOK_ZETA, TEST_STAND_CURRENT_A
 from ..errors import ParameterError
 from .base import CURRENT, VIBRATION, Law, compiled_law
 
@@ -22,8 +22,11 @@ class VibrationLaw(Law):
     family: ClassVar[str] = VIBRATION
 
     @classmethod
-    def for_plant(cls, plant, current_a: float = TEST_STAND_CURRENT_A) -> VibrationLaw:
-        """The law for ``plant``, as the runners build it by name."""
+    def for_plant(
+        cls, plant, current_a: float = TEST_STAND_CURRENT_A, hook_zeta: float = HOOK_ZETA
+    ) -> VibrationLaw:
+        """The law for ``plant``, as the runners build it by name (``current_a`` [A] for
+        the constant-current law, ``hook_zeta`` [-] for the hook laws' Eq. 4.5 gain)."""
         return cls()
 
 
@@ -64,14 +67,16 @@ class ConstantCurrent(VibrationLaw):
             raise ParameterError(f"current must be >= 0 A, got {self.current_a}")
 
     @classmethod
-    def for_plant(cls, plant, current_a: float = TEST_STAND_CURRENT_A) -> ConstantCurrent:
+    def for_plant(
+        cls, plant, current_a: float = TEST_STAND_CURRENT_A, hook_zeta: float = HOOK_ZETA
+    ) -> ConstantCurrent:
         return cls(current_a)
 
     def params(self) -> tuple[float, ...]:
         return (self.current_a,)
 
 
-def hook_gain(mass_kg: float, stiffness_n_per_m: float, zeta: float = 1.0) -> float:
+def hook_gain(mass_kg: float, stiffness_n_per_m: float, zeta: float = HOOK_ZETA) -> float:
     """Skyhook/groundhook gain ``C = 2 zeta omega_n M`` [N s/m] (Eq. 4.5)."""
     if not mass_kg > 0:
         raise ParameterError(f"mass must be positive, got {mass_kg} kg")
@@ -108,12 +113,14 @@ class Skyhook(VibrationLaw):
             raise ParameterError(f"skyhook gain must be positive, got {self.c_sky} N s/m")
 
     @classmethod
-    def for_seat(cls, mass_kg: float, stiffness_n_per_m: float, zeta: float = 1.0) -> Skyhook:
+    def for_seat(cls, mass_kg: float, stiffness_n_per_m: float, zeta: float = HOOK_ZETA) -> Skyhook:
         return cls(hook_gain(mass_kg, stiffness_n_per_m, zeta))
 
     @classmethod
-    def for_plant(cls, plant, current_a: float = TEST_STAND_CURRENT_A) -> Skyhook:
-        return cls.for_seat(plant.supported_mass_kg, plant.stiffness_n_per_m)
+    def for_plant(
+        cls, plant, current_a: float = TEST_STAND_CURRENT_A, hook_zeta: float = HOOK_ZETA
+    ) -> Skyhook:
+        return cls.for_seat(plant.supported_mass_kg, plant.stiffness_n_per_m, hook_zeta)
 
     def params(self) -> tuple[float, ...]:
         return (self.c_sky,)
@@ -145,12 +152,16 @@ class Groundhook(VibrationLaw):
             raise ParameterError(f"groundhook gain must be positive, got {self.c_grnd} N s/m")
 
     @classmethod
-    def for_seat(cls, mass_kg: float, stiffness_n_per_m: float, zeta: float = 1.0) -> Groundhook:
+    def for_seat(
+        cls, mass_kg: float, stiffness_n_per_m: float, zeta: float = HOOK_ZETA
+    ) -> Groundhook:
         return cls(hook_gain(mass_kg, stiffness_n_per_m, zeta))
 
     @classmethod
-    def for_plant(cls, plant, current_a: float = TEST_STAND_CURRENT_A) -> Groundhook:
-        return cls.for_seat(plant.supported_mass_kg, plant.stiffness_n_per_m)
+    def for_plant(
+        cls, plant, current_a: float = TEST_STAND_CURRENT_A, hook_zeta: float = HOOK_ZETA
+    ) -> Groundhook:
+        return cls.for_seat(plant.supported_mass_kg, plant.stiffness_n_per_m, hook_zeta)
 
     def params(self) -> tuple[float, ...]:
         return (self.c_grnd,)
