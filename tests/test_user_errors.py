@@ -387,6 +387,8 @@ def test_8_library_runs_log_mujoco_warnings_too(tmp_path, monkeypatch, caplog):
         ([*SDOF, "--control", "constant", "--hook-zeta", "2", "--frequencies", "5"], "--hook-zeta"),
         ([*SDOF, "--control", "skyhook", "--hook-zeta", "0", "--frequencies", "5"], "hook damping"),
         ([*SDOF, "--fmin", "3", "--frequencies", "5"], "--fmin does not apply"),
+        # MuJoCo's compile error spans two lines: one line here (found by tests/test_fuzz.py)
+        ([*SDOF, "--mass", "5e-324", "--frequencies", "5"], "mass and inertia of moving"),
         (["sweep", "--seat", "retrofit", "--friction", "10", "--frequencies", "5"], "--friction"),
         (["sweep", "--seat", "unmodified", "--control", "skyhook"], "no MR damper"),
         (["crash", "--seat", "mrea", "--control", "vlea", "--cla-z", "5"], "--cla-z applies only"),

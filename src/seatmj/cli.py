@@ -971,7 +971,8 @@ def main(argv: list[str] | None = None) -> int:
             code = args.func(args)
         except SeatmjError as exc:
             extra = f" (MuJoCo: {warnings[0]})" if warnings else ""
-            print(f"seatmj: error: {exc}{extra}", file=sys.stderr)
+            line = " ".join(f"{exc}{extra}".split())  # one line, whatever the message holds
+            print(f"seatmj: error: {line}", file=sys.stderr)
             return 2
         except MemoryError:
             print("seatmj: error: out of memory: the run is too large", file=sys.stderr)

@@ -181,4 +181,5 @@ def compile_spec(spec: mujoco.MjSpec, path: Path) -> mujoco.MjModel:
     try:
         return spec.compile()
     except ValueError as exc:
-        raise ModelFileError(f"cannot compile model {path}: {exc}") from None
+        reason = " ".join(str(exc).split())  # MuJoCo's message spans lines (element, line)
+        raise ModelFileError(f"cannot compile model {path}: {reason}") from None
