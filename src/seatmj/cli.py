@@ -299,9 +299,8 @@ def _fault_options(args) -> dict:
     }
 
 
-def _add_sweep(sub) -> None:
-    p = sub.add_parser("sweep", help="stepped-sine transmissibility of a seat")
-    _add_seat_args(p)
+def _add_vibration_law_args(p) -> None:
+    """--control, --control-param, --current and --hook-zeta, shared by sweep and ride."""
     p.add_argument("--control", default="off", help=_control_help("vibration"))
     _add_control_param(p)
     p.add_argument(
@@ -313,6 +312,12 @@ def _add_sweep(sub) -> None:
         default=defaults.HOOK_ZETA,
         help="damping ratio of the skyhook/groundhook gain 2 zeta omega_n M (Eq. 4.5)",
     )
+
+
+def _add_sweep(sub) -> None:
+    p = sub.add_parser("sweep", help="stepped-sine transmissibility of a seat")
+    _add_seat_args(p)
+    _add_vibration_law_args(p)
     p.add_argument(
         "--zeta", type=finite, help="replace the off-state damping by this ratio (SDOF seat)"
     )
@@ -363,7 +368,6 @@ def _cmd_sweep(args) -> int:
         freqs = frequency_grid(args.fmin, args.fmax, args.points)
     job = runners.SweepJob(
         **_vibration_seat_options(args),
-        control_params=_control_params(args),
         amplitude_g=args.amplitude_g,
         frequencies_hz=tuple(float(f) for f in freqs),
     )
@@ -418,17 +422,7 @@ def _pair(text: str, what: str) -> tuple[float, float]:
 def _add_ride(sub) -> None:
     p = sub.add_parser("ride", help="ISO 2631-1 ride comfort under cockpit vibration")
     _add_seat_args(p)
-    p.add_argument("--control", default="off", help=_control_help("vibration"))
-    _add_control_param(p)
-    p.add_argument(
-        "--current", type=finite, default=defaults.TEST_STAND_CURRENT_A, help="constant current [A]"
-    )
-    p.add_argument(
-        "--hook-zeta",
-        type=finite,
-        default=defaults.HOOK_ZETA,
-        help="damping ratio of the skyhook/groundhook gain 2 zeta omega_n M (Eq. 4.5)",
-    )
+    _add_vibration_law_args(p)
     p.add_argument("--zeta", type=finite, help="replace the off-state damping by this ratio")
     p.add_argument("--friction", type=finite, default=None, help="seat Coulomb friction [N]")
     p.add_argument("--timestep", type=finite, default=None, help="integration step [s]")
@@ -518,6 +512,7 @@ def _vibration_seat_options(args) -> dict:
         "occupant": args.occupant or (defaults.OCCUPANT if args.mass is None else None),
         "mass_kg": args.mass,
         "control": args.control,
+        "control_params": _control_params(args),
         "current_a": args.current,
         "hook_zeta": args.hook_zeta,
         "zeta": args.zeta,
@@ -535,7 +530,6 @@ def _cmd_ride(args) -> int:
     check_applicable(args)
     job = RideJob(
         **_vibration_seat_options(args),
-        control_params=_control_params(args),
         excitation=_ride_excitation(args),
         duration_s=args.duration,
         settle_s=args.settle,

@@ -7,20 +7,23 @@ import numpy as np
 from .errors import ParameterError
 
 
-def single_bin_dft(x: np.ndarray, t: np.ndarray, frequency: float) -> complex:
+def single_bin_dft(x: np.ndarray, t: np.ndarray, frequency: float):
     """Complex amplitude of ``x`` at ``frequency`` [Hz] over the samples ``t`` [s].
 
     ``X = (2/N) sum_n (x_n - mean(x)) exp(-i 2 pi f t_n)``.  For a window of
     whole periods of a sine ``A sin(2 pi f t + p)``, ``|X| = A`` exactly; the
     mean is removed so a constant offset (gravity in a floor-frame
     accelerometer) cannot leak into the bin when the window is a fraction of
-    a step away from whole periods.
+    a step away from whole periods.  ``x`` of shape ``(N,)`` gives a complex;
+    ``(N, k)`` the ``k`` columns' amplitudes (one phase vector for all).
     """
     x = np.asarray(x, dtype=float)
-    if x.size < 2:
+    if x.shape[0] < 2:
         raise ParameterError("a DFT needs at least two samples")
     phase = np.exp(-2j * np.pi * frequency * np.asarray(t, dtype=float))
-    return complex(2.0 / x.size * np.sum((x - x.mean()) * phase))
+    if x.ndim == 1:
+        return complex(2.0 / x.size * np.sum((x - x.mean()) * phase))
+    return (2.0 / x.shape[0]) * np.einsum("i,ij->j", phase, x - x.mean(axis=0))
 
 
 def sdof_transmissibility(frequency, natural_frequency: float, zeta: float):

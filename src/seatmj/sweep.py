@@ -61,6 +61,7 @@ from .errors import ParameterError
 from .excitation import Sine
 from .kernel import LOG_WIDTH
 from .laws import Controller
+from .metrics import single_bin_dft
 from .models import Plant
 from .simulation import Simulation, Trace
 
@@ -540,19 +541,15 @@ def _block_amplitudes(
     trace: Trace, plant: Plant, index: dict[str, int], frequency_hz: float
 ) -> tuple[complex, dict[str, complex]]:
     """Complex amplitudes at the drive frequency of the floor and of every channel
-    (absolute ones with the floor added) over one block: ``metrics.single_bin_dft``
-    of each, with the block's phase vector computed once (one complex exponential
-    per sample instead of one per sample and channel: less GIL-held Python between
-    a thread's blocks)."""
+    (absolute ones with the floor added) over one block: one ``single_bin_dft`` of
+    all columns (one phase vector per block: less GIL-held Python between a
+    thread's blocks)."""
     a0 = trace.floor_accel
     cols = [a0]
     for ch in plant.channels:
         signal = trace.sensordata[:, index[ch.name]]
         cols.append(signal + a0 if ch.absolute else signal)
-    x = np.column_stack(cols)
-    x -= x.mean(axis=0)
-    phase = np.exp(-2j * np.pi * frequency_hz * trace.time)
-    amp = (2.0 / x.shape[0]) * np.einsum("i,ij->j", phase, x)  # a C loop, no BLAS threads
+    amp = single_bin_dft(np.column_stack(cols), trace.time, frequency_hz)
     return complex(amp[0]), {
         ch.name: complex(a) for ch, a in zip(plant.channels, amp[1:], strict=True)
     }

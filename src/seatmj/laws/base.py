@@ -63,13 +63,13 @@ _CFUNC_LOCK = threading.Lock()
 
 
 def compiled_law(fn):
-    """``njit`` ``fn`` (the law, :data:`LAW_ARGS`); its C callback is built on first use."""
+    """``njit`` ``fn`` (a law, :data:`LAW_ARGS`, or an observer, :data:`OBSERVER_SIGNATURE`);
+    its C callback is built on first use (:func:`callback_address`)."""
     return njit(**JIT_OPTIONS)(fn)
 
 
-def compiled_observer(fn):
-    """``njit`` an observer (:data:`OBSERVER_SIGNATURE`)."""
-    return njit(**JIT_OPTIONS)(fn)
+compiled_observer = compiled_law
+"""An observer is compiled as a law is (its C signature is :data:`OBSERVER_SIGNATURE`)."""
 
 
 def callback_address(dispatcher, signature=LAW_SIGNATURE) -> int:
