@@ -14,6 +14,7 @@ median of the per-repeat (back-to-back) ratios.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import statistics
 import tempfile
 import time
@@ -64,8 +65,8 @@ def main() -> None:
 
     def make(controller):
         d = mujoco.MjData(m)
-        kernel.encode(m, d, plant.ports, exc, controller, damper, 0.0, FRICTION_WIDTH_M_PER_S)
-        return d
+        block = kernel.encode(m, plant.ports, exc, controller, damper, 0.0, FRICTION_WIDTH_M_PER_S)
+        return d, block
 
     def bare() -> float:
         d = mujoco.MjData(m)
@@ -82,24 +83,28 @@ def main() -> None:
         mujoco.mj_step(m, d, nstep=args.steps)
         return time.perf_counter() - t
 
-    def compiled(controller) -> float:
-        d = make(controller)
-        kernel.attach_log(d, log)
-        with installed(fast_cb):
-            t = time.perf_counter()
-            mujoco.mj_step(m, d, nstep=args.steps)
-            elapsed = time.perf_counter() - t
-        assert d.userdata[kernel.ERR] == 0
+    def compiled(controller, others: int = 0) -> float:
+        d, block = make(controller)
+        kernel.attach_log(block, log)
+        # ``others`` runs registered before this one: the callback's table scan passes them
+        crowd = [make(controller) for _ in range(others)]
+        with contextlib.ExitStack() as stack:
+            for cd, cblock in crowd:
+                stack.enter_context(kernel.registered(m, cd, cblock))
+            with installed(fast_cb), kernel.registered(m, d, block):
+                t = time.perf_counter()
+                mujoco.mj_step(m, d, nstep=args.steps)
+                elapsed = time.perf_counter() - t
+        assert block[kernel.ERR] == 0 and block[kernel.CALLS] == args.steps
         return elapsed
 
     def reference() -> float:
-        d = make(controllers["skyhook"])
+        d, _ = make(controllers["skyhook"])
         ref = kernel.ReferenceCallback(
             d, plant.ports, exc, controllers["skyhook"], damper, 0.0, FRICTION_WIDTH_M_PER_S
         )
         n = args.steps // 20  # it is slow: time a twentieth and scale
         ref.log = np.zeros((n, kernel.LOG_WIDTH))
-        kernel.attach_log(d, ref.log)
         with installed(ref):
             t = time.perf_counter()
             mujoco.mj_step(m, d, nstep=n)
@@ -108,6 +113,7 @@ def main() -> None:
     cases = {"bare mj_step": bare, "forces applied, no callback": forces_only}
     cases.update({f"compiled {name}": (lambda c=c: compiled(c)) for name, c in controllers.items()})
     cases["compiled user skyhook"] = lambda: compiled(laws_user)
+    cases["skyhook, 2 runs ahead in table"] = lambda: compiled(controllers["skyhook"], 2)
     cases["python reference skyhook"] = reference
     times = {name: [] for name in cases}
     for fn in cases.values():  # warm-up

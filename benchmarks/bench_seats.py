@@ -51,21 +51,23 @@ def per_step(plant, controller, damper, excitation) -> tuple[float, float]:
     def controlled():
         d = mujoco.MjData(m)
         d.qpos[:] = plant.qpos0
-        kernel.encode(
+        block = kernel.encode(
             m,
-            d,
             plant.ports,
             excitation,
             controller,
             damper,
             0.0,
             FRICTION_WIDTH_M_PER_S,
-            plant.userdata_extra,
+            plant.block_extra,
         )
-        with installed(cb):
+        with installed(cb), kernel.registered(m, d, block):
             t = time.perf_counter()
             mujoco.mj_step(m, d, nstep=STEPS)
-            return time.perf_counter() - t
+            elapsed = time.perf_counter() - t
+        if block[kernel.CALLS] != STEPS:
+            raise RuntimeError("the control callback did not run on every step")
+        return elapsed
 
     a, b = [], []
     for _ in range(REPEATS):

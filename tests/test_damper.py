@@ -40,7 +40,7 @@ def test_bingham_limit_of_tanh():
 def test_inverse_is_identity_over_range(velocity, sdof_50m):
     """force(current_for_force(F, v), v) == F for every F between off and on state."""
     d = MRDamper()
-    sim_ud = _kernel_userdata(sdof_50m, d)
+    sim_ud = _kernel_block(sdof_50m, d)
     f_off, f_on = d.force(0.0, velocity), d.force(d.current_max, velocity)
     for f in np.linspace(f_off, f_on, 25)[1:-1]:
         i_ref = d.current_for_force(f, velocity)
@@ -53,7 +53,7 @@ def test_inverse_is_identity_over_range(velocity, sdof_50m):
 
 def test_semi_active_limits(sdof_50m):
     d = MRDamper()
-    ud = _kernel_userdata(sdof_50m, d)
+    ud = _kernel_block(sdof_50m, d)
     v = 0.1
     # force against the dissipative direction -> off state
     assert d.current_for_force(-50.0, v) == 0.0
@@ -82,7 +82,7 @@ def test_lag_step_response(tau, sdof_50m):
     plant = sdof_50m
     dt = plant.model.opt.timestep
     d = MRDamper(tau_s=tau)
-    ud = _kernel_userdata(plant, d, controller=Skyhook(1000.0))
+    ud = _kernel_block(plant, d, controller=Skyhook(1000.0))
     qpos = np.zeros(plant.model.nq)
     qvel = np.full(plant.model.nv, 0.2)  # v_seat = v_rel = 0.2 m/s: desired 200 N at once
     ctrl = np.zeros(plant.model.nu)
@@ -98,9 +98,5 @@ def test_lag_step_response(tau, sdof_50m):
     assert lag_coefficient(tau, dt) == pytest.approx(1 - np.exp(-dt / tau) if tau else 1.0)
 
 
-def _kernel_userdata(plant, damper, controller=None):
-    import mujoco
-
-    data = mujoco.MjData(plant.model)
-    kernel.encode(plant.model, data, plant.ports, NoExcitation(), controller or FieldOff(), damper)
-    return data.userdata.copy()
+def _kernel_block(plant, damper, controller=None):
+    return kernel.encode(plant.model, plant.ports, NoExcitation(), controller or FieldOff(), damper)

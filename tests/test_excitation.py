@@ -78,7 +78,6 @@ def _free_mass_plant():
     spec.joint("seat_z").stiffness[0] = 0.0
     spec.joint("seat_z").springref = 0.0
     spec.option.gravity = [0, 0, 0]
-    spec.nuserdata = plant.model.nuserdata
     return replace(plant, model=spec.compile())
 
 

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import contextlib
+import copy
 import importlib
 import threading
 from dataclasses import dataclass, replace
@@ -15,7 +17,7 @@ from seatmj import callback, kernel
 from seatmj.damper import MRDamper
 from seatmj.errors import CallbackError, SimulationError
 from seatmj.excitation import LogSweep, Sine, TabulatedPulse, TriangularPulse
-from seatmj.kernel import userdata
+from seatmj.kernel import block
 from seatmj.laws import FieldOff, VibrationLaw
 from seatmj.laws.vibration import skyhook
 from seatmj.models import SdofSeat
@@ -152,7 +154,7 @@ def test_exception_in_a_control_law_reaches_the_caller(sdof_50m):
 
 def test_compiled_kernel_error_reaches_the_caller(sdof_50m):
     sim = Simulation(sdof_50m, Sine(A_02G, 5.0), FieldOff())
-    sim.data.userdata[kernel.FY0] = np.nan  # a corrupted damper parameter
+    sim.block[kernel.FY0] = np.nan  # a corrupted damper parameter
     with pytest.raises(SimulationError, match="non-finite force"):
         sim.step(100)
 
@@ -176,11 +178,83 @@ def test_kernel_leaves_foreign_data_alone(sdof_50m):
     assert np.all(foreign.xfrc_applied == 0)
 
 
-def test_layout_check_rejects_a_wrong_offset(sdof_50m):
-    data = mujoco.MjData(sdof_50m.model)
-    bad = replace(kernel.layout(), qvel=kernel.layout().qpos)
-    with pytest.raises(CallbackError, match="qvel"):
-        kernel.check_layout(bad, sdof_50m.model, data)
+def _noop_callback(m, d):  # a callback that is not seatmj's: no floor motion, no law
+    return None
+
+
+@contextlib.contextmanager
+def _foreign_callback_installed(_callback):
+    previous = mujoco.get_mjcb_control()
+    mujoco.set_mjcb_control(_noop_callback)
+    try:
+        yield
+    finally:
+        mujoco.set_mjcb_control(previous)
+
+
+@pytest.mark.parametrize("fast", [True, False], ids=["compiled", "reference"])
+def test_a_batch_whose_callback_did_not_run_raises(fast, sdof_50m, monkeypatch):
+    """Another mjcb_control installed mid-run: the batch applied no floor motion and no
+    law, and the run says so instead of returning the unforced seat's numbers."""
+    sim = Simulation(sdof_50m, Sine(A_02G, 5.0), FieldOff(), fast=fast)
+    sim.step(200)  # the first batch runs its control on every step
+    monkeypatch.setattr("seatmj.simulation.installed", _foreign_callback_installed)
+    with pytest.raises(SimulationError, match=r"ran 0 times in 200 steps .*mujoco \d"):
+        sim.step(200)
+
+
+def test_an_unregistered_run_raises(sdof_50m, monkeypatch):
+    """The compiled callback finds no row for this mjData (as if MuJoCo stepped another
+    mjData, or the table were lost): nothing runs, and the run raises."""
+    sim = Simulation(sdof_50m, Sine(A_02G, 5.0), FieldOff())
+    monkeypatch.setattr(sim, "_registered", contextlib.nullcontext)
+    with pytest.raises(SimulationError, match="ran 0 times in 100 steps"):
+        sim.step(100)
+
+
+def test_a_cleared_block_raises(sdof_50m):
+    """A run block that lost its contents (as 4.2's rollout does to userdata) is refused
+    before stepping."""
+    sim = Simulation(sdof_50m, Sine(A_02G, 5.0), FieldOff())
+    sim.block[:] = 0.0
+    with pytest.raises(SimulationError, match="not written by kernel.encode"):
+        sim.step(100)
+
+
+def test_run_table_rows_are_freed_after_every_batch(sdof_50m):
+    sim = Simulation(sdof_50m, Sine(A_02G, 5.0), FieldOff())
+    sim.step(50)
+    assert kernel.registered_runs() == 0
+    sim.block[kernel.FY0] = np.nan  # the next batch fails inside the kernel
+    with pytest.raises(SimulationError):
+        sim.step(50)
+    assert kernel.registered_runs() == 0
+
+
+def test_one_mjdata_is_registered_once(sdof_50m):
+    sim = Simulation(sdof_50m, Sine(A_02G, 5.0), FieldOff())
+    with kernel.registered(sim.model, sim.data, sim.block):
+        with pytest.raises(CallbackError, match="another run"):
+            with kernel.registered(sim.model, sim.data, sim.block):
+                pass
+    assert kernel.registered_runs() == 0
+
+
+def test_the_kernel_clock_follows_mujoco_time_bit_for_bit(sdof_50m):
+    sim = Simulation(sdof_50m, Sine(A_02G, 5.0), FieldOff())
+    for _ in range(3):
+        tr = sim.step(777)
+        assert np.array_equal(tr.column("time"), tr.time)  # each step's control saw its time
+    assert sim.block[kernel.CLOCK] == sim.data.time
+    assert sim.block[kernel.CALLS] == 3 * 777
+
+
+def test_the_compiled_kernel_refuses_rk4(sdof_50m):
+    model = copy.copy(sdof_50m.model)
+    model.opt.integrator = mujoco.mjtIntegrator.mjINT_RK4  # four callbacks per step
+    plant = replace(sdof_50m, model=model)
+    with pytest.raises(SimulationError, match="once per step"):
+        Simulation(plant, Sine(A_02G, 5.0), FieldOff()).step(10)
 
 
 @pytest.mark.parametrize("law", ["off", "skyhook"])
@@ -198,24 +272,6 @@ def test_fast_path_matches_reference_on_the_retrofit_seat(law):
     assert_dissipative(runs[0], plant)
 
 
-def test_layout_discovery_reads_only_inside_mjdata(monkeypatch):
-    """The scan for ``time`` stays inside the 128 words after it that hold the array
-    pointers: reading further ran past the end of mjData (4.1) and segfaulted where
-    the struct's mapping ends, e.g. in a Dask worker thread's malloc arena."""
-    reads = []
-    original = kernel.abi._words
-
-    def spy(address, nwords):
-        reads.append((address, nwords))
-        return original(address, nwords)
-
-    monkeypatch.setattr(kernel.abi, "_words", spy)
-    layout = kernel.discover_layout()
-    base = min(a for a, _ in reads)  # the first chunk starts at the struct's address
-    furthest = max(a + 8 * n for a, n in reads) - base
-    assert furthest <= layout.time + 8 * 128
-
-
 @pytest.mark.parametrize(
     "module", ["kernel.step", "damper", "excitation", "biodynamic", "faults", "sensors"]
 )
@@ -224,7 +280,7 @@ def test_compiled_slot_readers_carry_the_layout_key(module):
     its numba cache (numba does not invalidate a cache when an imported constant
     changes): the key its compiled code returns is today's."""
     mod = importlib.import_module(f"seatmj.{module}")
-    assert mod._layout_key() == userdata.LAYOUT_KEY
+    assert mod._layout_key() == block.LAYOUT_KEY
 
 
 def test_a_cache_built_for_another_layout_is_flushed():
@@ -247,23 +303,23 @@ def test_a_cache_built_for_another_layout_is_flushed():
         def recompile(self):
             calls.append("recompile")
 
-    userdata.refresh_stale_cache({"f": _Compiled(0)}, _Compiled(userdata.LAYOUT_KEY))
+    block.refresh_stale_cache({"f": _Compiled(0)}, _Compiled(block.LAYOUT_KEY))
     assert calls == []  # built for today's layout: nothing to do
-    stale = _Compiled(userdata.LAYOUT_KEY + 1, loaded=True)
-    userdata.refresh_stale_cache({"f": _Compiled(0), "key": stale, "n": 3}, stale)
+    stale = _Compiled(block.LAYOUT_KEY + 1, loaded=True)
+    block.refresh_stale_cache({"f": _Compiled(0), "key": stale, "n": 3}, stale)
     assert calls == ["flush", "recompile"]  # not yet loaded: flushed; loaded: recompiled
 
 
-def test_userdata_layout_is_generated_from_one_field_list():
+def test_block_layout_is_generated_from_one_field_list():
     """Slots follow the field list: contiguous, in order, none shared; the fault block
     starts right after the floor coefficients."""
     at = 0
-    for name, width in userdata.FIELDS:
-        assert userdata.Slot[name] == at
+    for name, width in block.FIELDS:
+        assert block.Slot[name] == at
         at += width
-    assert userdata.HEADER_SIZE == userdata.Slot.FLOOR_COEF == at
-    assert userdata.fault_base(3, 5) == at + 5
-    assert userdata.userdata_size(3, 5) == at + 5 + userdata.FAULT_BLOCK_SIZE
+    assert block.HEADER_SIZE == block.Slot.FLOOR_COEF == at
+    assert block.fault_base(3, 5) == at + 5
+    assert block.block_size(3, 5) == at + 5 + block.FAULT_BLOCK_SIZE
 
 
 @pytest.mark.parametrize("pulse", ["table", "triangle"])

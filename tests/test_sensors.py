@@ -71,7 +71,7 @@ def _sampled(sim, samples, per):
     meas, true = [], []
     for _ in range(samples):
         tr = sim.step(per)
-        meas.append(sim.data.userdata[fb + kernel.FS_MEAS : fb + kernel.FS_MEAS + 5].copy())
+        meas.append(sim.block[fb + kernel.FS_MEAS : fb + kernel.FS_MEAS + 5].copy())
         v0 = tr.column("floor_vel")[0]
         true.append((tr.time[0], tr.qpos[0, p.piston_qpos], tr.qvel[0, p.seat_dof] + v0, v0))
     return np.array(meas), np.array(true)

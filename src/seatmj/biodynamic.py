@@ -2,7 +2,7 @@
 seat-pelvis interface force, and its forces compiled for the kernel's step.
 
 :class:`BiodynamicOccupant` holds the occupant model's parameters and writes them
-into the run's userdata (the ``BIO*`` fields of :mod:`seatmj.kernel.userdata`);
+into the run's userdata (the ``BIO*`` fields of :mod:`seatmj.kernel.block`);
 :func:`biodynamic_forces` applies the elements' forces between seat (piston dof)
 and pelvis, torso, viscera and head every step and returns the lumbar load;
 :func:`interface_force_n` is the readable seat-pelvis element for the results.
@@ -18,7 +18,7 @@ from numba import njit
 
 from . import kernel
 from .errors import ParameterError
-from .kernel.userdata import BIO_CHAIN, LAYOUT_KEY, Slot, register_layout_reader
+from .kernel.block import BIO_CHAIN, LAYOUT_KEY, Slot, register_layout_reader
 from .occupants import CUSHION_N_PER_M, CUSHION_N_S_PER_M
 
 # --- the occupant's parameters (Table 1.1) ---------------------------------------
@@ -66,7 +66,7 @@ class BiodynamicOccupant:
         s = self.body_mass_kg / TABLE_1_1_BODY_MASS_KG
         return (29.0 * s, 21.8 * s + self.torso_equipment_kg, 6.8 * s, 5.5 * s + self.helmet_kg)
 
-    def userdata(self, dofs: tuple[int, int, int, int]) -> dict[int, float]:
+    def block_fields(self, dofs: tuple[int, int, int, int]) -> dict[int, float]:
         ud = {kernel.BIO: 1.0}
         for i, (dof, m) in enumerate(zip(dofs, self.masses, strict=True)):
             ud[kernel.BIO_DOF + i] = dof

@@ -34,7 +34,7 @@ from numba import njit
 from scipy.optimize import brentq
 
 from .errors import ParameterError
-from .kernel.userdata import DMP_FITS, DMP_MREA, LAYOUT_KEY, Slot, register_layout_reader
+from .kernel.block import DMP_FITS, DMP_MREA, LAYOUT_KEY, Slot, register_layout_reader
 from .units import N_S_PER_MM
 
 V_EPS_M_PER_S = 0.1
@@ -90,7 +90,7 @@ class MRDamper:
                     f"on 0-{self.current_max} A, got coefficients {c}"
                 )
 
-    def userdata_fields(self, timestep_s: float) -> dict[int, float]:
+    def block_fields(self, timestep_s: float) -> dict[int, float]:
         """The kernel's damper fields: the seat-level cubic fits (times ``n_dampers``)."""
         n = self.n_dampers
         fields = {Slot.DMP_KIND: DMP_FITS, Slot.V_EPS: self.v_eps, Slot.I_MAX: self.current_max}
@@ -210,7 +210,7 @@ class MREA:
         if not self.tau_s >= 0:
             raise ParameterError(f"lag tau must be >= 0 [s], got {self.tau_s}")
 
-    def userdata_fields(self, timestep_s: float) -> dict[int, float]:
+    def block_fields(self, timestep_s: float) -> dict[int, float]:
         """The kernel's damper fields: viscous floor, lag, largest yield [N]."""
         return {
             Slot.DMP_KIND: DMP_MREA,

@@ -16,7 +16,7 @@ from numba import carray, njit
 
 from .errors import ParameterError
 from .kernel.intrinsics import as_f64_ptr
-from .kernel.userdata import FIELDS, LAYOUT_KEY, Slot, register_layout_reader
+from .kernel.block import FIELDS, LAYOUT_KEY, Slot, register_layout_reader
 from .published import ROTOR_1P_HZ, ROTOR_4P_HZ, ROTOR_8P_HZ
 from .units import G
 
@@ -689,7 +689,7 @@ EXC_NPARAM = dict(FIELDS)["EXC_P"]
 """Most parameters an excitation may have in the kernel."""
 
 
-def userdata_fields(excitation) -> dict[int, float]:
+def block_fields(excitation) -> dict[int, float]:
     """The kernel's excitation fields: kind, parameters, initial floor velocity [m/s]."""
     p = excitation.params()
     if len(p) > EXC_NPARAM:

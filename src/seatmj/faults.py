@@ -27,7 +27,7 @@ makes it fall back to its safe state until its inputs are good again:
 
 Field off and constant current, passive and constant yield read no sensor and
 never fall back.  Every fault start/end and every fallback start/end is logged,
-with its time, in the run's userdata by the compiled kernel (compiled code cannot
+with its time, in the run's block by the compiled kernel (compiled code cannot
 raise) and reported by :func:`fault_report` in the result JSON.
 """
 
@@ -41,8 +41,8 @@ from numba import njit
 
 from .damper import lag_coefficient
 from .errors import CallbackError, ParameterError
-from .kernel import userdata as kernel
-from .kernel.userdata import (
+from .kernel import block as kernel
+from .kernel.block import (
     EV_FALLBACK,
     EV_FAULT,
     EV_FAULT_END,
@@ -246,24 +246,24 @@ def safe_yield_n(controller: Law) -> float:
 
 def encode(
     model: mujoco.MjModel,
-    data: mujoco.MjData,
+    block: np.ndarray,
     controller: Law,
     faults=(),
     sensors: SensorModel = IDEAL,
 ) -> None:
-    """Write the run's faults and sensor model into its userdata block (after kernel.encode)."""
+    """Write the run's faults and sensor model into its run block (after kernel.encode)."""
     check_faults(tuple(faults))
     fb = kernel.fault_base(model.nbody, model.nv)
-    ud = data.userdata
+    ud = block
     if ud.size < fb + kernel.FAULT_BLOCK_SIZE:
         raise CallbackError(
-            f"model has nuserdata={ud.size}; faults and sensors need {fb + kernel.FAULT_BLOCK_SIZE}"
+            f"run block of {ud.size}; faults and sensors need {fb + kernel.FAULT_BLOCK_SIZE}"
         )
     ud[fb : fb + kernel.FAULT_BLOCK_SIZE] = 0.0
-    write_fields(ud, userdata_fields(model.opt.timestep, controller, faults, sensors), fb)
+    write_fields(ud, block_fields(model.opt.timestep, controller, faults, sensors), fb)
 
 
-def userdata_fields(timestep_s: float, controller: Law, faults=(), sensors=IDEAL) -> dict:
+def block_fields(timestep_s: float, controller: Law, faults=(), sensors=IDEAL) -> dict:
     """The kernel's fault and sensor fields (relative to ``fault_base``)."""
     block = {}
     dt = float(timestep_s)
@@ -295,14 +295,14 @@ def userdata_fields(timestep_s: float, controller: Law, faults=(), sensors=IDEAL
     return block
 
 
-def fault_report(model: mujoco.MjModel, data: mujoco.MjData, faults=()) -> dict:
+def fault_report(model: mujoco.MjModel, block: np.ndarray, faults=()) -> dict:
     """The faults (when each started and ended) and the law's fallbacks of a run so far.
 
     ``{"faults": [...], "fallbacks": [...], "events_lost": n}``; a fallback still
     active at the end has ``end_s`` None; a fault never reached has ``started_s`` None.
     """
     fb = kernel.fault_base(model.nbody, model.nv)
-    ud = data.userdata
+    ud = block
     n = int(ud[fb + kernel.FS_NEVENT])
     rows = ud[fb + kernel.FS_EVENTS : fb + kernel.FS_EVENTS + kernel.EVENT_WIDTH * n]
     rows = rows.reshape(n, kernel.EVENT_WIDTH)

@@ -16,7 +16,7 @@ import numpy as np
 
 from .errors import ModelFileError, ParameterError
 from .hardware import SUSPENSION_STIFFNESS_N_PER_M, SeatHardware
-from .kernel import KernelPorts, userdata_size
+from .kernel import KernelPorts
 from .occupants import get_occupant
 from .parameters import parameter, same_as
 from .units import G
@@ -91,7 +91,7 @@ class Plant:
     supported_mass_kg: float
     stiffness_n_per_m: float
     qpos0: np.ndarray = field(repr=False)
-    userdata_extra: dict = field(default_factory=dict, repr=False)
+    block_extra: dict = field(default_factory=dict, repr=False)
 
     def channel_index(self, channel: Channel) -> int:
         sensor = self.model.sensor(channel.sensor)
@@ -171,13 +171,8 @@ class SdofSeat:
 
 
 def compile_spec(spec: mujoco.MjSpec, path: Path) -> mujoco.MjModel:
-    """Compile a spec with room for the kernel's userdata; clear error on failure.
-
-    ``nbody`` is the spec's body count and ``nv`` at most 6 per joint, so one
-    compile suffices (a few spare userdata slots at most).
-    """
-    need = userdata_size(len(spec.bodies), 6 * len(spec.joints))
-    spec.nuserdata = max(spec.nuserdata, need)
+    """Compile a spec; one clear error on failure (the run's kernel state lives in
+    its own block, not in ``mjData.userdata``: the models need none)."""
     try:
         return spec.compile()
     except ValueError as exc:

@@ -41,8 +41,8 @@ import numpy as np
 from numba import njit
 
 from .errors import ParameterError
-from .kernel.userdata import LAYOUT_KEY, FaultSlot, register_layout_reader
-from .kernel.userdata import SENSOR_NAMES as SENSOR_NAMES  # the law inputs, in kernel order
+from .kernel.block import LAYOUT_KEY, FaultSlot, register_layout_reader
+from .kernel.block import SENSOR_NAMES as SENSOR_NAMES  # the law inputs, in kernel order
 from .units import G
 
 SENSOR_MODELS = ("ideal", "realistic")

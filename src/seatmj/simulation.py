@@ -2,15 +2,18 @@
 
 Stepping goes through ``mujoco.rollout`` (C++ loop, GIL released, per-step
 state and sensor data), with the control callback installed around every
-batch by :func:`seatmj.callback.installed`.  After every batch the run checks
-the kernel's error code, the reference callback's exception, MuJoCo's
-warnings and the finiteness of the state, and raises
-:class:`~seatmj.errors.SimulationError` naming what went wrong: a run never
-returns numbers from a diverged simulation.
+batch by :func:`seatmj.callback.installed` and the run's block registered for
+it by :func:`seatmj.kernel.registered`.  After every batch the run checks that
+its control ran on every step (the kernel's call count and clock), the
+kernel's error code, the reference callback's exception, MuJoCo's warnings and
+the finiteness of the state, and raises :class:`~seatmj.errors.SimulationError`
+naming what went wrong: a run never returns numbers from a diverged
+simulation, nor from one whose forces were not applied.
 """
 
 from __future__ import annotations
 
+import contextlib
 import copy
 import logging
 import math
@@ -68,6 +71,24 @@ def with_coulomb_friction(model: mujoco.MjModel, dof: int, friction_n: float) ->
     m.dof_solref[dof] = (FRICTION_TIMECONST_STEPS * m.opt.timestep, 1.0)
     m.dof_solimp[dof] = FRICTION_SOLIMP
     return m
+
+
+FLOOR_PROOF_RTOL = 5e-3
+"""How far the floor motion a run applied (the kernel's logged ``a0``) may be from what
+was asked before the run is refused: a sine's measured amplitude from its drive, a
+crash pulse's velocity change from the pulse's.  Both agree to ~1e-9 when the kernel
+runs (whole-period DFT; the pulse's own step sum): 0.5 % is a proof, not a tolerance
+on the physics."""
+
+
+def check_floor_motion(applied: float, asked: float, what: str) -> None:
+    """Raise :class:`SimulationError` unless ``applied`` is within ``FLOOR_PROOF_RTOL``
+    of ``asked`` (the floor motion a run applied against the one it was given)."""
+    if not abs(applied - asked) <= FLOOR_PROOF_RTOL * abs(asked):
+        raise SimulationError(
+            f"the floor motion applied ({what}: {applied:.6g}) is not the one asked for "
+            f"({asked:.6g}; mujoco {mujoco.__version__}): the run did not apply its excitation"
+        )
 
 
 _STATE_SPEC = mujoco.mjtState.mjSTATE_FULLPHYSICS
@@ -157,20 +178,19 @@ class Simulation:
         self.friction_n = float(friction_n)
         self.data = mujoco.MjData(self.model)
         self.data.qpos[:] = plant.qpos0
-        kernel.encode(
+        self.block = kernel.encode(
             self.model,
-            self.data,
             plant.ports,
             self.excitation,
             self.controller,
             self.damper,
             0.0,  # the seat's friction is the model's constraint, not the kernel's
             FRICTION_WIDTH_M_PER_S,
-            plant.userdata_extra,
+            plant.block_extra,
         )
         self.faults = tuple(faults)
         self.sensors = sensors if sensors is not None else IDEAL
-        fault_encode(self.model, self.data, self.controller, self.faults, self.sensors)
+        fault_encode(self.model, self.block, self.controller, self.faults, self.sensors)
         if not fast and (self.faults or self.sensors.realistic):
             raise ParameterError(
                 "faults and realistic sensors run in the compiled kernel only (fast=True)"
@@ -180,7 +200,7 @@ class Simulation:
             self.callback = kernel.compiled_callback()
             self._reference = None
         else:
-            if plant.userdata_extra:
+            if plant.block_extra:
                 raise ParameterError(
                     "the plain-Python reference covers the vibration seats; crash models are "
                     "checked against an independent scipy integration (tests/test_crash.py)"
@@ -202,7 +222,7 @@ class Simulation:
 
     def fault_report(self) -> dict:
         """Faults and fallbacks so far, with their times (seatmj.faults.fault_report)."""
-        return fault_report(self.model, self.data, self.faults)
+        return fault_report(self.model, self.block, self.faults)
 
     @property
     def time(self) -> float:
@@ -214,25 +234,28 @@ class Simulation:
             raise ParameterError(f"number of steps must be >= 1, got {nstep}")
         m, d = self.model, self.data
         log = np.zeros((nstep, kernel.LOG_WIDTH))
-        kernel.attach_log(d, log)
+        kernel.attach_log(self.block, log)
+        calls_before = self._calls()
         if self._reference is not None:
             self._reference.log = log
+            self._reference.log_n = 0
         mujoco.mj_getState(m, d, self._state, _STATE_SPEC)
         start = self._state.copy()
         t0 = time.perf_counter()
         try:
-            with installed(self.callback):
+            with installed(self.callback), self._registered():
                 states, sensors = rollout.rollout(m, d, start, nstep=nstep)
         except Exception as exc:
             if self._reference is not None and self._reference.error is not None:
                 self._raise_law_error()
             raise SimulationError(f"stepping the {self.plant.name} seat failed: {exc}") from exc
         finally:
-            kernel.detach_log(d)
+            kernel.detach_log(self.block)
         self.wall_s += time.perf_counter() - t0
         self.steps += nstep
         states, sensors = states[0], sensors[0]
         self._check(states, log)
+        self._check_control_ran(nstep, self._calls() - calls_before, states)
         mujoco.mj_setState(m, d, states[-1], _STATE_SPEC)
         both = np.vstack([start[None, :], states[:-1]])
         nq, nv = m.nq, m.nv
@@ -244,6 +267,36 @@ class Simulation:
             log=log,
         )
 
+    def _registered(self):
+        if self._reference is not None:
+            return contextlib.nullcontext()
+        return kernel.registered(self.model, self.data, self.block)
+
+    def _calls(self) -> int:
+        if self._reference is not None:
+            return self._reference.calls
+        return int(self.block[kernel.CALLS])
+
+    def _check_control_ran(self, nstep: int, calls: int, states: np.ndarray) -> None:
+        """Raise unless the control step ran exactly once on every step of the batch.
+
+        A run whose callback did not run (another ``mjcb_control`` installed, the
+        run not registered, a MuJoCo that steps another ``mjData``) applied no
+        floor motion and no damper force: its numbers would be wrong, not small.
+        The compiled kernel's clock must also have followed MuJoCo's time.
+        """
+        where = f"the {self.plant.name} seat (mujoco {mujoco.__version__})"
+        if calls != nstep:
+            raise SimulationError(
+                f"the control callback ran {calls} times in {nstep} steps of {where}: "
+                "the floor motion and the control law were not applied on every step"
+            )
+        if self._reference is None and self.block[kernel.CLOCK] != states[-1, 0]:
+            raise SimulationError(
+                f"the control kernel's clock ({self.block[kernel.CLOCK]:.9g} s) does not follow "
+                f"MuJoCo's time ({states[-1, 0]:.9g} s) in {where}"
+            )
+
     def _raise_law_error(self) -> None:
         err = self._reference.error
         raise SimulationError(f"control law failed: {type(err).__name__}: {err}") from err
@@ -252,7 +305,7 @@ class Simulation:
         d = self.data
         if self._reference is not None and self._reference.error is not None:
             self._raise_law_error()
-        code = int(d.userdata[kernel.ERR])
+        code = int(self.block[kernel.ERR])
         if code != kernel.ERR_OK:
             raise SimulationError(kernel.ERROR_MESSAGES.get(code, f"kernel error {code}"))
         for i, w in enumerate(d.warning):

@@ -63,7 +63,7 @@ from .kernel import LOG_WIDTH
 from .laws import Controller
 from .metrics import single_bin_dft
 from .models import Plant
-from .simulation import Simulation, Trace
+from .simulation import Simulation, Trace, check_floor_motion
 
 MIN_STEPS_PER_PERIOD = 100
 """Fewest integration steps per drive period [-].  Nyquist needs 2; the
@@ -488,6 +488,7 @@ def measure_point(
         block_start = sim.time
         trace = sim.step(nstep)
         floor_c, raw = _block_amplitudes(trace, plant, index, frequency_hz)
+        check_floor_motion(abs(floor_c), amplitude, f"amplitude at {frequency_hz:g} Hz, m/s^2")
         current = {k: abs(v) / abs(floor_c) for k, v in raw.items()}
         if block_start < measure_from:
             continue  # the fault is still taking effect

@@ -21,7 +21,7 @@ from ..models import Plant
 from ..occupants import CUSHION_N_PER_M, CUSHION_N_S_PER_M, get_occupant
 from ..runners import build_controller
 from ..sensors import sensor_model
-from ..simulation import Simulation, Trace
+from ..simulation import Simulation, Trace, check_floor_motion
 from ..units import N_S_PER_MM, G
 from .laws import build_crash_controller
 from .pulses import MAX_PULSE_S, check_pulse_name, check_shape, crash_pulse, make_pulse
@@ -64,6 +64,8 @@ def run_crash(
             break
     wall = time.perf_counter() - t_wall
     trace = _concat(traces)
+    # the velocity change the kernel applied (a0 held over each step) against the pulse's
+    check_floor_motion(float(np.sum(trace.floor_accel)) * dt, pulse.sink_rate, "delta-v, m/s")
     series = crash_series(plant, trace)
     summary = summarize(plant, series, controller, pulse, trace).with_faults(sim.fault_report())
     stats = {

@@ -32,13 +32,13 @@ class EndStop:
         if not self.stroke_m > 0:
             raise ParameterError(f"available stroke must be positive, got {self.stroke_m} m")
 
-    def userdata(self) -> dict[int, float]:
+    def block_fields(self) -> dict[int, float]:
         return {kernel.STOP_Z: self.stroke_m, kernel.STOP_K1: self.k1, kernel.STOP_K3: self.k3}
 
     def on_joint(self, model: mujoco.MjModel, joint: str, sign: float = -1.0) -> dict[int, float]:
         """The stop on its own slide ``joint`` (not the piston): stroke = ``sign`` x qpos."""
         j = model.joint(joint)
-        ud = self.userdata()
+        ud = self.block_fields()
         ud.update(
             {
                 kernel.STOP_QPOS: float(j.qposadr[0]),
@@ -153,13 +153,13 @@ class MreaSeat:
             spec.body("seat").mass = self.seat_mass_kg
         model = compile_spec(spec, path)
         ports = KernelPorts.on_joint(model, "mrea_stroke", "mrea", stroke_sign=-1.0)
-        extra = EndStop(self.stroke_m).userdata()
+        extra = EndStop(self.stroke_m).block_fields()
         if self.occupant_model == "biodynamic":
             dofs = tuple(
                 int(model.joint(j).dofadr[0])
                 for j in ("pelvis_z", "torso_z", "viscera_z", "head_z")
             )
-            extra.update(self.body.userdata(dofs))
+            extra.update(self.body.block_fields(dofs))
         return Plant(
             name="mrea",
             model=model,
@@ -169,7 +169,7 @@ class MreaSeat:
             supported_mass_kg=self.seat_mass_kg,
             stiffness_n_per_m=1.0,
             qpos0=model.qpos0.copy(),
-            userdata_extra=extra,
+            block_extra=extra,
         )
 
 
@@ -279,10 +279,10 @@ def sh60_crash_plant(
         dofs = tuple(
             int(model.joint(j).dofadr[0]) for j in ("pelvis_z", "torso_z", "viscera_z", "head_z")
         )
-        extra.update(bio.userdata(dofs))
+        extra.update(bio.block_fields(dofs))
         extra[kernel.BIO] = kernel.BIO_CHAIN
         mass = SEAT_STROKING_MASS_KG + sum(bio.masses)
         qpos0 = static_equilibrium(model, ports=ports, extra=extra)
     else:
         qpos0 = static_equilibrium(model)
-    return replace(base, ports=ports, supported_mass_kg=mass, qpos0=qpos0, userdata_extra=extra)
+    return replace(base, ports=ports, supported_mass_kg=mass, qpos0=qpos0, block_extra=extra)

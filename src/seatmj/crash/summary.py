@@ -230,7 +230,7 @@ def seat_crash_accel(plant: Plant, s: dict[str, np.ndarray]) -> np.ndarray:
 def interface_force(plant: Plant, trace: Trace) -> np.ndarray | None:
     """Two-sided force of the seat-occupant element on the seat [N] (compression < 0)
     from a trace of a biodynamic plant; None without the biodynamic occupant."""
-    ud = plant.userdata_extra
+    ud = plant.block_extra
     if ud.get(kernel.BIO, 0.0) <= 0:
         return None
     coef = (ud[kernel.BIO_M], ud[kernel.BIO_K2C], ud[kernel.BIO_C2C])
@@ -250,7 +250,7 @@ def summarize(
     mass = plant.supported_mass_kg
     stroking_force = s["damper_force_n"] + s["stop_force_n"]
     stroke_used = float(np.max(s["stroke_m"]))
-    stop_z = float(plant.userdata_extra.get(kernel.STOP_Z, math.nan))
+    stop_z = float(plant.block_extra.get(kernel.STOP_Z, math.nan))
     exhausted = False
     if plant.name in ("unmodified", "retrofit"):
         flea = plant.model.joint("flea_stroke")
@@ -267,11 +267,11 @@ def summarize(
     peak_force = float(np.max(stroking_force))
     # past the buffer a rigid limit would make an impulse, not a load: no load factor
     load_factor = None if exhausted else peak_force / (mass * G)
-    bio = plant.userdata_extra.get(kernel.BIO, 0.0) > 0
+    bio = plant.block_extra.get(kernel.BIO, 0.0) > 0
     lumbar = float(np.max(s["lumbar_load_n"])) if bio else None
     t = s["time_s"]
     iface = interface_force(plant, trace) if (bio and trace is not None) else None
-    unilateral = bio and plant.userdata_extra.get(kernel.BIO_UNILATERAL, 0.0) > 0
+    unilateral = bio and plant.block_extra.get(kernel.BIO_UNILATERAL, 0.0) > 0
     summary = {
         "stroke_used_m": stroke_used,
         "available_stroke_m": available,

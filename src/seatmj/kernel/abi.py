@@ -1,149 +1,135 @@
-"""The C-ABI part of the kernel: ``mjData`` field offsets and the ``mjcb_control`` build.
+"""The C-ABI part of the kernel: the run table and the ``mjcb_control`` build.
 
 MuJoCo calls ``mjcb_control(const mjModel*, mjData*)``.  The compiled callback
-finds the arrays it needs through their pointers in the ``mjData`` struct, at
-byte offsets discovered once per process (:func:`discover_layout`) and checked
-on every model (:func:`check_layout`), and reads the run's own parameters from
-``mjData.userdata`` (:mod:`seatmj.kernel.userdata`).  It then calls
-:func:`seatmj.kernel.step.control_step`, and that calls the run's law through
-the function pointer stored in its userdata (:func:`seatmj.kernel.intrinsics.call_law`).
+reads nothing of the ``mjData`` struct itself: each run registers, for the
+duration of a batch (:func:`registered`), one row of a process-global run
+table with the ``mjData*`` it steps (``MjData._address``), the addresses of
+the arrays the step touches (``data.qpos.ctypes.data`` and the like: what the
+bindings document, stable for the ``MjData``'s lifetime) and the address of
+its run block (:mod:`seatmj.kernel.block`).  The callback finds its row by the
+``mjData*`` it is given, runs :func:`seatmj.kernel.step.control_step` on those
+arrays, advances the block's clock by one timestep and counts the call.
+
+An ``mjData`` with no row (not a seatmj run) is left alone and not counted: the
+run's proof (:meth:`seatmj.simulation.Simulation.step` compares the count with
+the steps taken) then fails loudly instead of returning numbers from a run
+whose forces were never applied.
+
+Time comes from the block's clock, set from ``mjData.time`` before each batch
+and advanced as MuJoCo advances time (``time += timestep``, bit for bit, for
+the Euler-family integrators the seat models use: one callback per step).
 """
 
 from __future__ import annotations
 
 import ctypes
 import threading
-from dataclasses import dataclass
+from contextlib import contextmanager
 
 import mujoco
 import numpy as np
 from numba import carray, cfunc, types
 
 from ..errors import CallbackError
-from .intrinsics import as_f64_ptr
+from .block import FAULT_BLOCK_SIZE, HEADER_SIZE, MAGIC_VALUE, Slot, refresh_stale_caches
+from .intrinsics import as_f64_ptr, as_i64_ptr, pointer_value
 from .step import control_step
-from .userdata import FAULT_BLOCK_SIZE, HEADER_SIZE, MAGIC_VALUE, Slot, refresh_stale_caches
 
-# --- mjData field offsets ----------------------------------------------------
+# --- the run table ------------------------------------------------------------------
 
-_POINTER_FIELDS = (
-    "qpos",
-    "qvel",
-    "ctrl",
-    "qfrc_applied",
-    "xfrc_applied",
-    "userdata",
-    "qfrc_constraint",
-)
+MAX_RUNS = 256
+"""Runs that can step at once in one process (threads of a sweep, a study's runs)."""
 
+# one row per run: the mjData address (0: free), then the array and block addresses
+ROW_FIELDS = ("DATA", "QPOS", "QVEL", "CTRL", "QFRC_APPLIED", "XFRC_APPLIED", "QFRC_CONSTRAINT")
+ROW_DATA, ROW_QPOS, ROW_QVEL, ROW_CTRL, ROW_QFRC, ROW_XFRC, ROW_QFC, ROW_BLOCK = range(8)
+ROW_WIDTH = 8
 
-@dataclass(frozen=True)
-class DataLayout:
-    """Byte offsets of the ``mjData`` fields the kernel reads."""
-
-    time: int
-    qpos: int
-    qvel: int
-    ctrl: int
-    qfrc_applied: int
-    xfrc_applied: int
-    userdata: int
-    qfrc_constraint: int
+# word 0 of the table: rows in use are all below this index (the callback scans no further)
+_TABLE = np.zeros(1 + MAX_RUNS * ROW_WIDTH, dtype=np.int64)
+_TABLE_LOCK = threading.Lock()
+_INTEGRATORS = {
+    int(mujoco.mjtIntegrator.mjINT_EULER),
+    int(mujoco.mjtIntegrator.mjINT_IMPLICIT),
+    int(mujoco.mjtIntegrator.mjINT_IMPLICITFAST),
+}
 
 
-def _words(address: int, nwords: int) -> np.ndarray:
-    return np.ctypeslib.as_array((ctypes.c_uint64 * nwords).from_address(address)).copy()
+def _row(index: int) -> np.ndarray:
+    start = 1 + index * ROW_WIDTH
+    return _TABLE[start : start + ROW_WIDTH]
 
 
-_PROBE_XML = """
-<mujoco>
-  <size nuserdata="3"/>
-  <worldbody>
-    <body name="probe"><joint name="probe" type="slide"/><geom size="0.1"/></body>
-  </worldbody>
-  <actuator><motor name="probe" joint="probe"/></actuator>
-</mujoco>
-"""
+def _addresses(data: mujoco.MjData, block: np.ndarray) -> list[int]:
+    arrays = (data.qpos, data.qvel, data.ctrl, data.qfrc_applied, data.xfrc_applied)
+    arrays += (data.qfrc_constraint,)
+    return [int(data._address)] + [int(a.ctypes.data) for a in arrays] + [int(block.ctypes.data)]
 
 
-def discover_layout() -> DataLayout:
-    """Find the offsets of ``time`` and the array pointers in this MuJoCo build.
+def check_block(model: mujoco.MjModel, block: np.ndarray) -> None:
+    """Raise unless ``block`` is a run block ``encode`` wrote for ``model``."""
+    if block.dtype != np.float64 or block.ndim != 1 or not block.flags.c_contiguous:
+        raise CallbackError("a run block must be a C-contiguous float64 vector")
+    if block.size < HEADER_SIZE + max(model.nbody, model.nv) + FAULT_BLOCK_SIZE:
+        raise CallbackError("the run block is too small for this model")
+    if block[Slot.MAGIC] != MAGIC_VALUE:
+        raise CallbackError("the run block was not written by kernel.encode")
+    if int(model.opt.integrator) not in _INTEGRATORS:
+        raise CallbackError(
+            "the compiled kernel runs once per step: use the Euler, implicit or implicitfast "
+            f"integrator (the model has {mujoco.mjtIntegrator(model.opt.integrator).name})"
+        )
 
-    ``time`` is found by writing a sentinel double and scanning for it.  Each
-    array pointer is the *last* struct word after ``time`` that holds the
-    array's address: an empty array declared just before it holds the same
-    address (they share the next allocation), and declaration order puts the
-    true field last.  :func:`check_layout` verifies the result on every
-    model before it is used.
+
+@contextmanager
+def registered(model: mujoco.MjModel, data: mujoco.MjData, block: np.ndarray):
+    """Register ``data`` and its run ``block`` in the run table for the ``with`` block.
+
+    Sets the block's clock to ``data.time``.  The row is written with its key
+    (the ``mjData`` address) last and freed with the key first, so the callback
+    in another thread never reads a half-written row.
+
+    Raises:
+        CallbackError: the block does not fit the model, ``data`` is being
+            stepped by another run already, or the table is full.
     """
-    model = mujoco.MjModel.from_xml_string(_PROBE_XML)
-    data = mujoco.MjData(model)
-    base = data._address
-    sentinel = 1234.56789012345
-    data.time = sentinel
-    pattern = np.frombuffer(np.float64(sentinel).tobytes(), dtype=np.uint64)[0]
-    # scan forward in small chunks and stop at the first hit: reading past the
-    # end of the struct could touch unmapped memory.  A chunk ends at most 127
-    # words after time, inside the 128-word window read below (1024-word chunks
-    # read up to ~400 words past time, beyond the end of mjData in 4.1: a
-    # segfault where the struct's page-rounded mmap is followed by an unmapped
-    # page, as in a thread's malloc arena -- seen in Dask workers)
-    chunk, limit = 128, 1 << 17  # words; mjData's header (solver statistics) is ~20k words
-    time_word = -1
-    for start in range(0, limit, chunk):
-        hits = np.flatnonzero(_words(base + 8 * start, chunk) == pattern)
-        if hits.size:
-            time_word = start + int(hits[0])
-            break
-    if time_word < 0:
-        raise CallbackError("cannot locate mjData.time in this MuJoCo build")
-    data.time = 0.25  # the sentinel must not be found twice
-    if _words(base + 8 * time_word, 1)[0] == pattern:
-        raise CallbackError("cannot locate mjData.time in this MuJoCo build")
-    # the array pointers follow time in the struct (mjdata.h, ~180 words in 4.0):
-    # qfrc_constraint is the 100th word after time, so 128 words suffice and
-    # stay inside the struct
-    window = _words(base + 8 * time_word, 128)
-    offsets = {}
-    for name in _POINTER_FIELDS:
-        address = getattr(data, name).ctypes.data
-        found = np.flatnonzero(window == address)
-        if found.size == 0:
-            raise CallbackError(f"cannot locate mjData.{name} in this MuJoCo build")
-        offsets[name] = 8 * (time_word + int(found[-1]))
-    layout = DataLayout(time=8 * time_word, **offsets)
-    check_layout(layout, model, data)
-    return layout
+    check_block(model, block)
+    row_values = _addresses(data, block)
+    with _TABLE_LOCK:
+        used = int(_TABLE[0])
+        keys = [int(_row(i)[ROW_DATA]) for i in range(used)]
+        if row_values[0] in keys:
+            raise CallbackError("this MjData is being stepped by another run")
+        free = next((i for i, k in enumerate(keys) if k == 0), used)
+        if free >= MAX_RUNS:
+            raise CallbackError(f"more than {MAX_RUNS} runs stepping at once in one process")
+        block[Slot.CLOCK] = data.time
+        row = _row(free)
+        row[1:] = row_values[1:]
+        row[ROW_DATA] = row_values[0]
+        _TABLE[0] = max(used, free + 1)
+    try:
+        yield
+    finally:
+        with _TABLE_LOCK:
+            row[ROW_DATA] = 0
+            row[1:] = 0
+            used = int(_TABLE[0])
+            while used and _row(used - 1)[ROW_DATA] == 0:
+                used -= 1
+            _TABLE[0] = used
 
 
-def check_layout(layout: DataLayout, model: mujoco.MjModel, data: mujoco.MjData) -> None:
-    """Raise unless every offset of ``layout`` points at ``data``'s own field."""
-    base = data._address
-    for name in _POINTER_FIELDS:
-        array = getattr(data, name)
-        if array.size == 0:
-            continue  # an empty array aliases the next field; the kernel never touches it
-        stored = int(_words(base + getattr(layout, name), 1)[0])
-        if stored != array.ctypes.data:
-            raise CallbackError(f"mjData.{name} offset check failed for this model")
-    saved = data.time
-    data.time = 0.5
-    ok = np.float64(0.5).tobytes() == ctypes.string_at(base + layout.time, 8)
-    data.time = saved
-    if not ok:
-        raise CallbackError("mjData.time offset check failed for this model")
+def registered_runs() -> int:
+    """Rows in use in the run table (0 when no run is stepping)."""
+    with _TABLE_LOCK:
+        return sum(1 for i in range(int(_TABLE[0])) if _row(i)[ROW_DATA] != 0)
 
 
-_LAYOUT: DataLayout | None = None
+# --- the callback --------------------------------------------------------------------
+
 _CFUNC = None
 _BUILD_LOCK = threading.Lock()
-
-
-def layout() -> DataLayout:
-    global _LAYOUT
-    if _LAYOUT is None:
-        _LAYOUT = discover_layout()
-    return _LAYOUT
 
 
 def compiled_callback():
@@ -157,38 +143,42 @@ def compiled_callback():
 
 def _build_cfunc() -> None:
     global _CFUNC
-    lay = layout()
-    w_time, w_qpos, w_qvel = lay.time // 8, lay.qpos // 8, lay.qvel // 8
-    w_ctrl, w_qfrc, w_xfrc, w_ud = (
-        lay.ctrl // 8,
-        lay.qfrc_applied // 8,
-        lay.xfrc_applied // 8,
-        lay.userdata // 8,
-    )
-    w_qfc = lay.qfrc_constraint // 8
-    nwords = max(w_ud, w_qfc) + 1
+    table_address = int(_TABLE.ctypes.data)  # a module-level array: lives as long as the process
+    table_size = _TABLE.size
 
     @cfunc(types.void(types.voidptr, types.voidptr), error_model="numpy")
     def _mjcb_control(m_ptr, d_ptr):
-        words = carray(d_ptr, (nwords,), np.int64)
-        ud_ptr = as_f64_ptr(words[w_ud])
-        if carray(ud_ptr, (1,))[0] != MAGIC_VALUE:
-            return  # not a seatmj run: leave this mjData alone
-        head = carray(ud_ptr, (HEADER_SIZE,))
+        table = carray(as_i64_ptr(table_address), (table_size,))
+        key = pointer_value(d_ptr)
+        used = table[0]
+        row = -1
+        for i in range(used):
+            if table[1 + i * ROW_WIDTH + ROW_DATA] == key:
+                row = 1 + i * ROW_WIDTH
+                break
+        if row < 0:
+            return  # not a seatmj run: leave this mjData alone (and count nothing)
+        block_ptr = as_f64_ptr(table[row + ROW_BLOCK])
+        head = carray(block_ptr, (HEADER_SIZE,))
+        if head[Slot.MAGIC] != MAGIC_VALUE:
+            return
         nq, nv = int(head[Slot.NQ]), int(head[Slot.NV])
         nu, nbody = int(head[Slot.NU]), int(head[Slot.NBODY])
-        ud = carray(ud_ptr, (HEADER_SIZE + max(nbody, nv) + FAULT_BLOCK_SIZE,))
-        t = carray(d_ptr, (nwords,), np.float64)[w_time]
+        ud = carray(block_ptr, (HEADER_SIZE + max(nbody, nv) + FAULT_BLOCK_SIZE,))
+        t = ud[Slot.CLOCK]
         control_step(
             t,
-            carray(as_f64_ptr(words[w_qpos]), (nq,)),
-            carray(as_f64_ptr(words[w_qvel]), (nv,)),
-            carray(as_f64_ptr(words[w_ctrl]), (nu,)),
-            carray(as_f64_ptr(words[w_qfrc]), (nv,)),
-            carray(as_f64_ptr(words[w_xfrc]), (6 * nbody,)),
+            carray(as_f64_ptr(table[row + ROW_QPOS]), (nq,)),
+            carray(as_f64_ptr(table[row + ROW_QVEL]), (nv,)),
+            carray(as_f64_ptr(table[row + ROW_CTRL]), (nu,)),
+            carray(as_f64_ptr(table[row + ROW_QFRC]), (nv,)),
+            carray(as_f64_ptr(table[row + ROW_XFRC]), (6 * nbody,)),
             ud,
-            carray(as_f64_ptr(words[w_qfc]), (nv,)),
+            carray(as_f64_ptr(table[row + ROW_QFC]), (nv,)),
         )
+        ud[Slot.CLOCK] = t + ud[Slot.DT]
+        ud[Slot.CALLS] += 1.0
 
     pointer_type = ctypes.CFUNCTYPE(None, ctypes.c_void_p, ctypes.c_void_p)
     _CFUNC = ctypes.cast(_mjcb_control.address, pointer_type)
+

@@ -1,7 +1,7 @@
-"""Writing one run into its ``mjData.userdata``: ports, parameters, initial state, log.
+"""Writing one run into its run block: ports, parameters, initial state, log.
 
 Every field the compiled step reads is written here, once per run, in the slots
-of :mod:`seatmj.kernel.userdata` (the fault and sensor block by
+of :mod:`seatmj.kernel.block` (the fault and sensor block by
 :func:`seatmj.faults.encode`).
 """
 
@@ -14,17 +14,16 @@ import numpy as np
 
 from ..damper import MRDamper
 from ..errors import CallbackError
-from ..excitation import userdata_fields as excitation_fields
+from ..excitation import block_fields as excitation_fields
 from ..laws import Law
-from .abi import check_layout, layout
-from .userdata import (
+from .block import (
     FLOOR_BODY,
     FLOOR_DOF,
     LOG_WIDTH,
     MAGIC_VALUE,
     Slot,
     refresh_stale_caches,
-    userdata_size,
+    block_size,
     write_fields,
 )
 
@@ -56,7 +55,7 @@ class KernelPorts:
     stroke_sign: float = 1.0
     logged_dof: int = -1
 
-    def userdata_fields(self) -> dict[int, float]:
+    def block_fields(self) -> dict[int, float]:
         """The kernel's port fields (indices stored as floats)."""
         return {
             Slot.PISTON_QPOS: self.piston_qpos,
@@ -83,7 +82,6 @@ class KernelPorts:
 
 def encode(
     model: mujoco.MjModel,
-    data: mujoco.MjData,
     ports: KernelPorts,
     excitation,
     controller: Law,
@@ -91,20 +89,17 @@ def encode(
     friction_n: float = 0.0,
     friction_width: float = 1e-3,
     extra: dict[int, float] | None = None,
-) -> None:
-    """Write one run's parameters and initial state into ``data.userdata``.
+) -> np.ndarray:
+    """A new run block holding one run's parameters and initial state.
 
     Each component gives its fields as ``{slot: value}`` (``write_fields``);
     ``extra`` holds the model-specific ones (end stop, biodynamic occupant), as
-    the plant builder provides them.
+    the plant builder provides them.  The run owns the block; it steps under
+    :func:`seatmj.kernel.registered` (the fault and sensor part is written by
+    :func:`seatmj.faults.encode`).
     """
-    ud = data.userdata
-    need = userdata_size(model.nbody, model.nv)
-    if ud.size < need:
-        raise CallbackError(f"model has nuserdata={ud.size}; the kernel needs {need}")
-    check_layout(layout(), model, data)
     refresh_stale_caches()
-    ud[:] = 0.0
+    ud = np.zeros(block_size(model.nbody, model.nv))
     dt = model.opt.timestep
     header = {Slot.MAGIC: MAGIC_VALUE, Slot.NQ: model.nq, Slot.NV: model.nv}
     header.update({Slot.NU: model.nu, Slot.NBODY: model.nbody, Slot.DT: dt})
@@ -112,9 +107,9 @@ def encode(
     for fields in (
         header,
         excitation_fields(excitation),
-        controller.userdata_fields(damper, dt),
-        damper.userdata_fields(dt),
-        ports.userdata_fields(),
+        controller.block_fields(damper, dt),
+        damper.block_fields(dt),
+        ports.block_fields(),
         extra or {},
     ):
         write_fields(ud, fields)
@@ -123,6 +118,7 @@ def encode(
         ud[Slot.FLOOR_COEF : Slot.FLOOR_COEF + model.nv] = floor_dof_coefficients(model)
     else:
         ud[Slot.FLOOR_COEF : Slot.FLOOR_COEF + model.nbody] = model.body_mass
+    return ud
 
 
 def floor_mode(model: mujoco.MjModel) -> int:
@@ -147,18 +143,18 @@ def floor_dof_coefficients(model: mujoco.MjModel) -> np.ndarray:
     return coef
 
 
-def attach_log(data: mujoco.MjData, log: np.ndarray) -> None:
+def attach_log(block: np.ndarray, log: np.ndarray) -> None:
     """Point the kernel's step log at ``log`` (C-contiguous float64, LOG_WIDTH columns)."""
     if log.dtype != np.float64 or log.ndim != 2 or log.shape[1] != LOG_WIDTH:
         raise CallbackError("step log must be a float64 array of shape (n, LOG_WIDTH)")
     if not log.flags.c_contiguous:
         raise CallbackError("step log must be C-contiguous")
-    data.userdata[Slot.LOG_PTR] = float(log.ctypes.data)
-    data.userdata[Slot.LOG_CAP] = log.shape[0]
-    data.userdata[Slot.LOG_N] = 0
+    block[Slot.LOG_PTR] = float(log.ctypes.data)
+    block[Slot.LOG_CAP] = log.shape[0]
+    block[Slot.LOG_N] = 0
 
 
-def detach_log(data: mujoco.MjData) -> None:
-    data.userdata[Slot.LOG_PTR] = 0.0
-    data.userdata[Slot.LOG_CAP] = 0
-    data.userdata[Slot.LOG_N] = 0
+def detach_log(block: np.ndarray) -> None:
+    block[Slot.LOG_PTR] = 0.0
+    block[Slot.LOG_CAP] = 0
+    block[Slot.LOG_N] = 0

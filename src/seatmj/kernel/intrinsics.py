@@ -19,6 +19,28 @@ def as_f64_ptr(typingctx, address):
 
 
 @intrinsic
+def as_i64_ptr(typingctx, address):
+    """Reinterpret an integer address as an ``int64_t*`` (LLVM inttoptr)."""
+    sig = types.CPointer(types.int64)(types.int64)
+
+    def codegen(context, builder, signature, args):
+        return builder.inttoptr(args[0], context.get_value_type(signature.return_type))
+
+    return sig, codegen
+
+
+@intrinsic
+def pointer_value(typingctx, pointer):
+    """The address a ``void*`` holds, as an integer (LLVM ptrtoint)."""
+    sig = types.int64(types.voidptr)
+
+    def codegen(context, builder, signature, args):
+        return builder.ptrtoint(args[0], ir.IntType(64))
+
+    return sig, codegen
+
+
+@intrinsic
 def call_law(typingctx, address, t, stroke, rate, rel_vel, abs_vel, floor_vel, floor_accel, p):
     """Call the law whose C callback is at ``address`` (``seatmj.laws.base.LAW_SIGNATURE``)."""
     f64 = types.float64

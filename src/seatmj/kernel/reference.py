@@ -18,7 +18,7 @@ from ..damper import lag_coefficient
 from ..errors import CallbackError
 from ..excitation import EXC_LOG_SWEEP, EXC_NONE, EXC_SINE
 from ..laws import ControlInputs
-from .userdata import ERR_LOG_FULL, ERROR_MESSAGES, Slot
+from .block import ERR_LOG_FULL, ERROR_MESSAGES
 
 
 class ReferenceCallback:
@@ -42,7 +42,9 @@ class ReferenceCallback:
         self._lag_a = None
         self._filtered = 0.0
         self._v_floor = excitation.initial_velocity() if excitation.kind != EXC_NONE else 0.0
-        self.log: np.ndarray | None = None  # set by the runner with attach_log
+        self.log: np.ndarray | None = None  # set by the runner for each batch
+        self.log_n = 0  # rows of the log written in this batch
+        self.calls = 0  # control steps run (the run's proof, as the kernel's CALLS)
 
     def _floor(self, t: float) -> tuple[float, float]:
         exc = self.excitation
@@ -106,8 +108,8 @@ class ReferenceCallback:
         data.qfrc_applied[p.friction_dof] -= friction
         if self.excitation.kind == EXC_LOG_SWEEP:
             self._v_floor = v0 + 0.5 * dt * (a0 + float(self.excitation.acceleration(t + dt)))
-        ud = data.userdata
-        n = int(ud[Slot.LOG_N])
+        self.calls += 1
+        n = self.log_n
         if self.log is not None:
             if n >= self.log.shape[0]:
                 raise CallbackError(ERROR_MESSAGES[ERR_LOG_FULL])
@@ -122,4 +124,4 @@ class ReferenceCallback:
                 0.0,
                 data.qfrc_constraint[p.piston_dof],
             )
-            ud[Slot.LOG_N] = n + 1
+            self.log_n = n + 1

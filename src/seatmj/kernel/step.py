@@ -1,7 +1,7 @@
 """The control step: floor excitation, control law and damper, once per ``mj_step``.
 
 Each call, at time ``t``, on the arrays of one ``mjData`` and its userdata
-(:mod:`seatmj.kernel.userdata`), the step
+(:mod:`seatmj.kernel.block`), the step
 
 1. evaluates the floor acceleration ``a0(t)`` and velocity ``v0(t)``
    (:func:`seatmj.excitation.floor_motion`);
@@ -41,7 +41,7 @@ from ..damper import current_for_force, damper_force, mrea_yield_for_force
 from ..excitation import advance_floor_velocity, floor_motion
 from ..faults import check_inputs, drive, fallback_event, measure
 from .intrinsics import as_f64_ptr, call_law, call_observer
-from .userdata import (
+from .block import (
     DMP_MREA,
     ERR_LOG_FULL,
     ERR_NONFINITE,

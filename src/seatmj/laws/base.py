@@ -40,7 +40,7 @@ import numpy as np
 from numba import cfunc, njit, types
 
 from ..errors import ParameterError
-from ..kernel.userdata import LAW_MAX_PARAMS, SENSOR_NAMES, Slot
+from ..kernel.block import LAW_MAX_PARAMS, SENSOR_NAMES, Slot
 
 VIBRATION, CRASH = "vibration", "crash"
 FAMILIES = (VIBRATION, CRASH)
@@ -158,7 +158,7 @@ class Law(ABC):
         """The parameter block ``p`` the kernel passes (parameters, then any state)."""
         return tuple(self.params())
 
-    def userdata_fields(self, damper, timestep_s: float) -> dict[int, float]:
+    def block_fields(self, damper, timestep_s: float) -> dict[int, float]:
         """The kernel's law fields: its callback's address, its kind of output, the
         inputs it reads (a bit mask) and its parameter block ``p``."""
         p = self.block(damper, timestep_s)

@@ -37,7 +37,7 @@ from numba import carray, cfunc, njit
 from numba.core.dispatcher import Dispatcher
 
 from ..errors import ParameterError
-from ..kernel.userdata import LAW_MAX_PARAMS
+from ..kernel.block import LAW_MAX_PARAMS
 from .base import CRASH, FAMILIES, LAW_SIGNATURE, VIBRATION, ControlInputs, Law
 
 ARGUMENTS = {

@@ -1,8 +1,10 @@
-"""The run's ``mjData.userdata``: one ordered list of ``(name, width)`` fields.
+"""The run block: one ordered list of ``(name, width)`` fields.
 
 Each run writes everything the compiled control step needs -- its parameters,
-its state, the addresses of its law and step log -- into its own userdata, so
-that one process-global callback serves every run.  The slots are generated
+its state, the addresses of its law and step log -- into its own block, a
+float64 array the run owns (not ``mjData.userdata``, which ``mujoco.rollout``
+may reset), registered for the duration of each batch in the kernel's run table
+(:mod:`seatmj.kernel.abi`), so that one process-global callback serves every run.  The slots are generated
 from :data:`FIELDS` (and the fault/sensor block from :data:`FAULT_FIELDS`):
 nothing is numbered by hand.  :class:`Slot` and
 :class:`FaultSlot` are IntEnums, which numba compiles as constants.
@@ -23,8 +25,10 @@ LAW_MAX_PARAMS = 32
 
 FIELDS = (
     # header
-    ("MAGIC", 1),  # MAGIC_VALUE marks a userdata block written by encode()
+    ("MAGIC", 1),  # MAGIC_VALUE marks a block written by encode()
     ("ERR", 1),  # error code written by the kernel (0: ok)
+    ("CALLS", 1),  # control steps the kernel has run for this block (the run's proof)
+    ("CLOCK", 1),  # time of the next control step [s]: set from mjData.time per batch
     ("NQ", 1),
     ("NV", 1),
     ("NU", 1),
@@ -159,14 +163,14 @@ def _offsets(fields) -> tuple[dict[str, int], int]:
     offsets, at = {}, 0
     for name, width in fields:
         if name in offsets:
-            raise ValueError(f"userdata field {name} twice")
+            raise ValueError(f"run block field {name} twice")
         offsets[name] = at
         at += width
     return offsets, at
 
 
 Slot = IntEnum("Slot", _offsets(FIELDS)[0])
-"""Index of each header field in ``userdata``."""
+"""Index of each header field in the run block."""
 FaultSlot = IntEnum("FaultSlot", _offsets(FAULT_FIELDS)[0])
 """Index of each fault/sensor field relative to :func:`fault_base`."""
 HEADER_SIZE = int(Slot.FLOOR_COEF)
@@ -207,14 +211,14 @@ LOG_WIDTH = len(LOG_COLUMNS)
 
 
 def write_fields(ud, fields: dict[int, float], base: int = 0) -> None:
-    """Write a component's userdata fields (``{slot: value}``, at ``base + slot``).
+    """Write a component's block fields (``{slot: value}``, at ``base + slot``).
 
     Every component writes its block this one way: the law
-    (``Law.userdata_fields``), the damper (``MRDamper.userdata_fields``,
-    ``MREA.userdata_fields``), the excitation (``excitation.userdata_fields``), the
-    ports (``KernelPorts.userdata_fields``), the crash seat's end stop and
-    biodynamic occupant (the plant's ``userdata_extra``) and the faults and sensors
-    (``faults.userdata_fields``, relative to :func:`fault_base`).
+    (``Law.block_fields``), the damper (``MRDamper.block_fields``,
+    ``MREA.block_fields``), the excitation (``excitation.block_fields``), the
+    ports (``KernelPorts.block_fields``), the crash seat's end stop and
+    biodynamic occupant (the plant's ``block_extra``) and the faults and sensors
+    (``faults.block_fields``, relative to :func:`fault_base`).
     """
     for slot, value in fields.items():
         ud[base + slot] = value
@@ -225,8 +229,8 @@ def fault_base(nbody: int, nv: int) -> int:
     return HEADER_SIZE + max(nbody, nv)
 
 
-def userdata_size(nbody: int, nv: int) -> int:
-    """``nuserdata`` a model with ``nbody`` bodies and ``nv`` dofs needs for the kernel."""
+def block_size(nbody: int, nv: int) -> int:
+    """Size of the run block of a model with ``nbody`` bodies and ``nv`` dofs."""
     return fault_base(nbody, nv) + FAULT_BLOCK_SIZE
 
 
