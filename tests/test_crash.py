@@ -75,8 +75,8 @@ def test_pulse_csv_round_trip(tmp_path):
     "text, message",
     [
         ("t,a\n0,1\n1,2\n", "header"),
-        ("time_s,accel_g\n0,1\n", "at least two"),
-        ("time_s,accel_g\n0,1\n0.01,x\n", "not two numbers"),
+        ("time_s,accel_g\n0,1\n", "at least 2 data rows"),
+        ("time_s,accel_g\n0,1\n0.01,x\n", "line 3: a row must be 2 numbers"),
         ("time_s,accel_g\n0,1\n0,2\n", "increase"),
         ("time_s,accel_g\n0,-1\n0.01,-2\n", "positive"),
     ],
@@ -346,7 +346,7 @@ def test_crash_cli_writes_the_contract(tmp_path):
         (["--occupant", "99m"], "unknown occupant"),
         (["--sink-rate", "-3", "--peak-g", "5"], "sink rate must be positive"),
         (["--sink-rate", "3", "--peak-g", "0"], "peak must be positive"),
-        (["--stroke-m", "0"], "stroke must be positive"),
+        (["--stroke-m", "0"], "stroke must be 0.01-0.5 m"),
         (["--pulse", "huge"], "unknown pulse"),
         (["--pulse-file", "/no/such.csv"], "not found"),
         (["--seat", "unmodified", "--control", "vlea"], "no controllable damper"),
@@ -888,3 +888,50 @@ def test_sh60_bottoming_is_stopped_by_the_forces_on_the_stroke(seat):
     force = s["damper_force_n"][i0:i1] + s["stop_force_n"][i0:i1] - mass * G
     dv = s["stroke_rate_m_s"][i0] - s["stroke_rate_m_s"][i1]
     assert np.sum(force) * dt / mass == pytest.approx(dv, rel=0.2)
+
+
+def test_every_law_that_asks_for_a_load_gets_a_tracking_error(tmp_path):
+    """Issue 20 item 5.3: a tracking error is a fact of the law, not a list of names.
+    ``Law.asks_for_load`` is derived from what the law declares (a crash law whose
+    output is a load, ``force``), for every law of the registry and a user's crash law
+    alike; each that asks for a positive load while stroking gets the tracking error
+    (recomputed here from the series: delivered minus desired load, over the peak
+    desired load), the others None.  Every registered crash law and a user's constant
+    9 kN load, 50th male, lumped occupant, medium pulse, CLA gain Z = 5 /m."""
+    from seatmj import laws
+    from seatmj.crash import build_crash_controller
+
+    user = tmp_path / "load_law.py"
+    user.write_text("def load(t, stroke, rate, floor_accel, floor_vel, p):\n    return p[0]\n")
+    cases = {name: () for name in laws.names(laws.CRASH)}
+    cases[f"{user}:load"] = (("load_n", 9000.0),)
+    seat = MreaSeat("50m", "lumped")
+    tracked = set()
+    for name, params in cases.items():
+        law = build_crash_controller(name, seat, cla_z=5.0, params=params)
+        assert law.asks_for_load == (law.crash and law.output == "force"), name
+        job = CrashJob(
+            seat="mrea",
+            control=name,
+            control_params=params,
+            occupant="50m",
+            occupant_model="lumped",
+            pulse="medium",
+            cla_z=5.0,
+        )
+        r = run_crash_job(job)
+        s = r.series
+        window = (s["stroke_rate_m_s"] > 0.05) & np.isfinite(s["desired_force_n"])
+        want, got = s["desired_force_n"][window], s["damper_force_n"][window]
+        asked = law.asks_for_load and want.size > 0 and np.max(want) > 0
+        assert (r.summary.peak_tracking_error is not None) == asked, name
+        assert (r.summary.rms_tracking_error is not None) == asked, name
+        if asked:
+            tracked.add(name)
+            err = (got - want) / np.max(want)
+            assert r.summary.peak_tracking_error == pytest.approx(np.max(np.abs(err)), rel=1e-12)
+            assert r.summary.rms_tracking_error == pytest.approx(
+                np.sqrt(np.mean(err**2)), rel=1e-12
+            )
+    # the laws that ask for a load: not passive (0 N), not constant yield (sets the yield)
+    assert tracked == {"vlea", "vpea", "cla", "stroke-target", f"{user}:load"}

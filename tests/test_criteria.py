@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
+from seatmj import cli
 from seatmj.crash import (
     FAR_TEST1_DELTA_V_M_S,
     FAR_TEST1_PEAK_TIME_S,
@@ -26,6 +27,8 @@ from seatmj.criteria import (
     DRI_ZETA,
     FAR_LUMBAR_LIMIT_N,
     cfc_filter,
+    cfc_min_sample_rate_hz,
+    cfc_minus_3db_hz,
     dri,
     dri_response,
     far_lumbar_pass,
@@ -112,6 +115,75 @@ def test_cfc_filter_gain(cfc, ratio):
 def test_cfc_filter_needs_a_fast_enough_sampling():
     with pytest.raises(ParameterError, match="too slow"):
         cfc_filter(np.zeros(100), 500.0, 60.0)
+
+
+@pytest.mark.parametrize("cfc", [60.0, 180.0, 1000.0])
+def test_cfc_sampling_limit_is_the_filters_own(cfc):
+    """The rule comes from the filter's design formula: at the lowest accepted rate its
+    -3 dB frequency (solving tan(pi f T) = (sqrt2 - 1)^(1/4) tan(wd T / 2)) is 5 % above
+    J211's 1.667 CFC and the prewarped tan(wd T / 2) is 0.76, well below its pole; the
+    filtered sine there has the gain the formula gives.  CFC 60: 604 Hz; 1 kHz passes."""
+    fs = cfc_min_sample_rate_hz(cfc)
+    assert fs == pytest.approx(10.06 * cfc, rel=1e-3)
+    assert cfc_minus_3db_hz(fs, cfc) == pytest.approx(1.05 * 1.6667 * cfc, rel=1e-4)
+    assert math.tan(math.pi * 2.0775 * cfc / fs) == pytest.approx(0.758, abs=1e-3)
+    assert cfc_minus_3db_hz(1e9, cfc) == pytest.approx(1.6667 * cfc, rel=1e-4)
+    t = np.arange(0.0, 400.0 / cfc, 1.0 / fs)
+    f3 = cfc_minus_3db_hz(fs, cfc)
+    y = cfc_filter(np.sin(2 * np.pi * f3 * t), fs * (1 + 1e-12), cfc)
+    mid = (t > 0.25 * t[-1]) & (t < 0.75 * t[-1])
+    assert np.sqrt(2.0 * np.mean(y[mid] ** 2)) == pytest.approx(0.5**0.5, rel=0.01)
+    with pytest.raises(ParameterError, match="too slow"):
+        cfc_filter(np.zeros(100), 0.999 * fs, cfc)
+    cfc_filter(np.zeros(100), 1.001 * fs, cfc)
+
+
+def _triangle_csv(path, fs, peak_g=30.0, duration_s=0.060):
+    """A symmetric triangle (its corners on the sample grid of ``fs``) with 20 ms of rest
+    before and 70 ms after, written as a pulse file."""
+    t = np.arange(-round(0.02 * fs), round(0.13 * fs) + 1) / fs
+    a = peak_g * np.clip(1.0 - np.abs(2.0 * t / duration_s - 1.0), 0.0, None)
+    path.write_text(
+        "time_s,accel_g\n" + "\n".join(f"{x:.9f},{y:.9f}" for x, y in zip(t, a, strict=True))
+    )
+    return path
+
+
+def test_a_1_khz_pulse_file_is_filtered_as_the_10_khz_one(tmp_path):
+    """Issue 20 item 5.4: a 1 kHz record is filtered with the default CFC 60 (it was
+    refused at the old 10 x 1.667 CFC = 1000.2 Hz).  A 30 g, 60 ms triangle sampled at
+    1 kHz and at 10 kHz: the filtered peaks agree within 0.5 % (CFC 60 takes 3 % off
+    this apex; the two filters differ only by the 1 kHz one's -3 dB frequency being
+    1.8 % higher, a fraction of that: 0.16 % here) and the velocity changes within
+    1e-6 (the filter's gain at 0 Hz is 1, and both grids hold the triangle's corners,
+    so the integral is exact to the file's 9 digits: 30 g x 30 ms = 8.829 m/s)."""
+    slow = pulse_from_csv(_triangle_csv(tmp_path / "1k.csv", 1000.0), 2e-5)
+    fast = pulse_from_csv(_triangle_csv(tmp_path / "10k.csv", 10_000.0), 2e-5)
+    assert fast.peak / G == pytest.approx(29.1, abs=0.05)  # CFC 60 rounds the 30 g apex
+    assert slow.peak == pytest.approx(fast.peak, rel=5e-3)
+    assert slow.sink_rate == pytest.approx(fast.sink_rate, rel=1e-6)
+    assert fast.sink_rate == pytest.approx(30.0 * G * 0.030, rel=1e-6)
+    # and the whole record: the two filtered pulses agree within 1 % of the peak
+    t = np.arange(0.0, 0.1, 1e-4)
+    err = np.max(np.abs(slow.acceleration(t) - fast.acceleration(t)))
+    assert err < 0.01 * fast.peak
+
+
+def test_a_pulse_file_too_slow_for_the_filter_exits_2_with_one_line(tmp_path, capsys):
+    """500 Hz is below CFC 60's 604 Hz: the CLI exits 2 with one line naming the rate,
+    the class and the rate needed, and writes nothing."""
+    path = _triangle_csv(tmp_path / "slow.csv", 500.0)
+    out = tmp_path / "run"
+    argv = ["crash", "--seat", "mrea", "--control", "vlea", "--pulse-file", str(path)]
+    assert cli.main([*argv, "--out", str(out), "--quiet"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1, err
+    assert "sampling at 500 Hz is too slow for CFC 60" in err[0] and "604 Hz" in err[0]
+    assert not (out / "crash.json").exists()
+    # the same record at 1 kHz runs
+    fine = _triangle_csv(tmp_path / "fine.csv", 1000.0)
+    argv = ["crash", "--seat", "mrea", "--control", "vlea", "--pulse-file", str(fine)]
+    assert cli.main([*argv, "--out", str(tmp_path / "ok"), "--quiet"]) == 0
 
 
 # --- pulse shapes -----------------------------------------------------------

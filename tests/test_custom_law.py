@@ -276,3 +276,53 @@ def test_the_documented_example_runs(tmp_path, sdof_50m):
     trace = Simulation(sdof_50m, Sine(A_02G, 4.3), law).step(3000)
     assert np.max(np.abs(trace.column("desired_force"))) > 10.0
     assert_dissipative(trace, sdof_50m)
+
+
+def _crash_csv(path):
+    rows = [r for r in path.read_text().splitlines() if r and not r.startswith("#")]
+    header, body = rows[0].split(","), np.array([r.split(",") for r in rows[1:]], dtype=float)
+    return {name: body[:, i] for i, name in enumerate(header)}
+
+
+@pytest.mark.parametrize("declared", [None, 7000.0], ids=["default", "declared"])
+def test_user_crash_law_falls_back_to_its_stated_safe_yield(tmp_path, declared):
+    """Issue 20 item 5.2: a user's crash law under a sensor fault falls back to a constant
+    safe yield (docs/custom_law.md), the law's own fact: the ``safe_yield_n`` its function
+    declares, else seatmj's default ``CONSTANT_YIELD_N`` (5.9 kN, the Chapter 2
+    constant-yield case), never 0 N.  Measured in the run: from the fallback on, the
+    MREA's yield in crash.csv is that constant (the law asked for 9 kN before it), and
+    crash.json names it and its source in the fallback and in the configuration."""
+    from seatmj.laws.load_limiting import CONSTANT_YIELD_N
+
+    text = "def load(t, stroke, rate, floor_accel, floor_vel, p):\n    return p[0]\n"
+    if declared is not None:
+        text += f"load.safe_yield_n = {declared!r}\n"
+    path = _law_file(tmp_path, text)
+    expected = CONSTANT_YIELD_N if declared is None else declared
+    out = tmp_path / "run"
+    argv = ["crash", "--seat", "mrea", "--occupant-model", "lumped", "--pulse", "minor"]
+    argv += ["--control", f"{path}:load", "--control-param", "load_n=9000"]
+    argv += ["--fault", "sensor-nan@0.01:stroke_rate", "--out", str(out), "--quiet"]
+    assert cli.main(argv) == 0
+    payload = json.loads((out / "crash.json").read_text())
+    (fallback,) = payload["fallbacks"]
+    assert fallback["safe_state"] == "constant yield" and fallback["safe_yield_n"] == expected
+    source = "CONSTANT_YIELD_N" if declared is None else "declared by"
+    assert source in fallback["safe_yield_source"]
+    assert payload["config"]["safe_state"]["safe_yield_n"] == expected
+    s = _crash_csv(out / "crash.csv")
+    after = s["time_s"] > fallback["start_s"]
+    assert fallback["start_s"] == pytest.approx(0.01, abs=1e-4) and after.sum() > 100
+    np.testing.assert_allclose(s["yield_force_n"][after], expected, rtol=1e-12)
+    assert np.all(np.isnan(s["desired_force_n"][after]))  # the law is no longer asked
+    # before the fault the law's 9 kN load was asked (the yield follows it)
+    assert np.nanmax(s["desired_force_n"][~after]) == pytest.approx(9000.0, rel=1e-9)
+
+
+def test_a_bad_declared_safe_yield_is_one_clear_error(tmp_path):
+    text = "def load(t, stroke, rate, floor_accel, floor_vel, p):\n    return p[0]\n"
+    path = _law_file(tmp_path, text + "load.safe_yield_n = -1.0\n")
+    with pytest.raises(ParameterError, match="safe_yield_n must be a finite yield >= 0 N"):
+        laws.custom(f"{path}:load", family="crash", params={"load_n": 9000.0})
+    argv = ["crash", "--seat", "mrea", "--control", f"{path}:load", "--control-param", "l=9"]
+    assert cli.main([*argv, "--out", str(tmp_path / "o"), "--quiet"]) == 2

@@ -168,6 +168,10 @@ def test_nan_sensor_never_gives_a_non_finite_state(law, sensor, sensors, sdof_50
     controller = _laws(plant)[law]
     model = REALISTIC if sensors == "realistic" else None
     fault = Fault("sensor-nan", 0.05, sensor)
+    if sensor not in controller.inputs:  # a fault that cannot act is refused, not run
+        with pytest.raises(ParameterError, match=f"does not read the {sensor} sensor"):
+            Simulation(plant, Sine(A_02G, 17.2), controller, faults=(fault,), sensors=model)
+        return
     sim = Simulation(plant, Sine(A_02G, 17.2), controller, faults=(fault,), sensors=model)
     trace = sim.step(2000)
     assert np.all(np.isfinite(trace.qpos)) and np.all(np.isfinite(trace.qvel))
@@ -175,18 +179,13 @@ def test_nan_sensor_never_gives_a_non_finite_state(law, sensor, sensors, sdof_50
     assert_dissipative(trace, plant)
     report = sim.fault_report()
     assert report["faults"][0]["started_s"] == pytest.approx(0.05, abs=1.1e-3)
-    used = int(sensor in controller.inputs)
-    if used:  # the law reads it: it falls back to field off, logged once, at the fault
-        (fallback,) = report["fallbacks"]
-        assert fallback["reason"] == "non-finite" and fallback["sensor"] == sensor
-        assert fallback["start_s"] == pytest.approx(0.05, abs=1.1e-3)
-        assert fallback["end_s"] is None and fallback["safe_state"] == "field off"
-        after = trace.time > fallback["start_s"] + 0.01  # amplifier lag: 1 ms
-        assert np.max(np.abs(trace.column("current")[after])) < 1e-3
-    else:  # a sensor the law does not read changes nothing
-        assert report["fallbacks"] == []
-        clean = Simulation(plant, Sine(A_02G, 17.2), controller, sensors=model).step(2000)
-        assert np.array_equal(clean.qpos, trace.qpos)
+    # the law reads it: it falls back to field off, logged once, at the fault
+    (fallback,) = report["fallbacks"]
+    assert fallback["reason"] == "non-finite" and fallback["sensor"] == sensor
+    assert fallback["start_s"] == pytest.approx(0.05, abs=1.1e-3)
+    assert fallback["end_s"] is None and fallback["safe_state"] == "field off"
+    after = trace.time > fallback["start_s"] + 0.01  # amplifier lag: 1 ms
+    assert np.max(np.abs(trace.column("current")[after])) < 1e-3
 
 
 @pytest.mark.parametrize("law", ["vlea", "vpea", "stroke-target"])
@@ -196,18 +195,19 @@ def test_nan_sensor_in_a_crash_falls_back_to_a_constant_yield(law, sensor):
     plant = seat.build()
     controller = build_crash_controller(law, seat)
     fault = Fault("sensor-nan", 0.02, sensor)
+    if sensor not in controller.inputs:  # a fault that cannot act is refused, not run
+        with pytest.raises(ParameterError, match="cannot act"):
+            run_crash(plant, crash_pulse("minor"), controller, MREA(), faults=(fault,))
+        return
     result = run_crash(plant, crash_pulse("minor"), controller, MREA(), faults=(fault,))
     for name in ("stroke_m", "damper_force_n", "yield_force_n"):
         assert np.all(np.isfinite(result.series[name])), name
-    used = int(sensor in controller.inputs)
-    fallbacks = result.summary.fallbacks
-    assert len(fallbacks) == used
-    if used:
-        assert fallbacks[0]["safe_state"] == "constant yield"
-        after = result.series["time_s"] > fallbacks[0]["start_s"]
-        np.testing.assert_allclose(
-            result.series["yield_force_n"][after], safe_yield_n(controller), rtol=1e-12
-        )
+    (fallback,) = result.summary.fallbacks
+    assert fallback["safe_state"] == "constant yield"
+    after = result.series["time_s"] > fallback["start_s"]
+    np.testing.assert_allclose(
+        result.series["yield_force_n"][after], safe_yield_n(controller), rtol=1e-12
+    )
 
 
 @pytest.mark.parametrize("sensors", ["ideal", "realistic"])
@@ -256,7 +256,13 @@ def test_faults_are_deterministic(sdof_50m):
 
 def test_reference_callback_refuses_faults(sdof_50m):
     with pytest.raises(ParameterError, match="compiled kernel only"):
-        Simulation(sdof_50m, Sine(A_02G, 5.0), fast=False, faults=(Fault("power-loss", 1.0),))
+        Simulation(
+            sdof_50m,
+            Sine(A_02G, 5.0),
+            _skyhook(sdof_50m),
+            fast=False,
+            faults=(Fault("power-loss", 1.0),),
+        )
 
 
 def test_sweep_cli_reports_faults_and_fallbacks(tmp_path):

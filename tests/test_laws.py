@@ -92,3 +92,40 @@ def test_cli_control_help_lists_the_registered_laws(command, family, capsys):
     for name in laws.names(family):
         assert f"{name}: {laws.REGISTRY[name].summary}" in text
     assert "path/to/file.py:function" in text
+
+
+def test_every_law_owns_its_safe_state():
+    """Issue 20 item 5.2: the safe state is the law's (``Law.safe_state``), for every law
+    of the registry: field off for the vibration laws; for the crash laws a constant
+    yield, their published load (VLEA F_L, the CLA and stroke-target caps, the VPEA's
+    lowest, notch, load; constant yield its own yield; passive none), and for a crash
+    law that declares none seatmj's stated default, ``CONSTANT_YIELD_N``."""
+    from seatmj.laws.base import CONSTANT_YIELD, FIELD_OFF, Law
+    from seatmj.laws.load_limiting import CONSTANT_YIELD_N
+    from seatmj.units import G
+
+    expected = {
+        "passive": 0.0,
+        "constant-yield": 5900.0,
+        "vlea": 10_000.0,
+        "vpea": 8_000.0,
+        "cla": 10_000.0,
+    }
+    for name, cls in laws.REGISTRY.items():
+        if name == "stroke-target":
+            law = cls(80.0, 0.2)
+            want = laws.ALPHA_VLEA * G * 80.0  # 14.5 g of the mass
+        else:
+            law = cls(*EXAMPLE_PARAMS[name])
+            want = expected.get(name, 0.0)
+        state = law.safe_state()
+        assert state.kind == (CONSTANT_YIELD if law.crash else FIELD_OFF), name
+        assert state.yield_n == pytest.approx(want, rel=1e-12), name
+        assert state.source, name
+        assert state.to_dict()["safe_yield_n"] == (want if law.crash else None)
+
+    class Undeclared(Law, register=False):  # a crash law that declares no safe state
+        family = "crash"
+
+    assert Undeclared().safe_state().yield_n == CONSTANT_YIELD_N == 5900.0
+    assert "CONSTANT_YIELD_N" in Undeclared().safe_state().source

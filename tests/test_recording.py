@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import json
 import math
 
 import mujoco
@@ -18,7 +19,7 @@ from seatmj.recording import (
     mujoco_to_rerun_quat,
     read_scalars,
 )
-from seatmj.sh60 import CALIBRATED, SH60Seat
+from seatmj.sh60 import SH60Seat
 from seatmj.sweep import SweepSettings, _block_steps
 
 
@@ -103,8 +104,6 @@ def test_sweep_recording_paths_counts_and_values(sweep_recording):
         np.testing.assert_array_equal(idx, [0, 1])
     # the steady-state window of each point, decimated to the documented rate
     step = decimation(model.opt.timestep, SWEEP_RATE_HZ)
-    import json
-
     stats = json.loads((out / "sweep.json").read_text())
     assert stats["frequency_hz"] == [4.3, 17.2]
     t, _ = series["/sweep/point_1/rear_pan_z"]
@@ -140,33 +139,69 @@ def crash_recording(tmp_path_factory):
     return out, rrd
 
 
-def test_crash_recording_matches_the_csv(crash_recording):
-    out, rrd = crash_recording
+@pytest.fixture(scope="module")
+def mrea_recording(tmp_path_factory):
+    out = tmp_path_factory.mktemp("mrea")
+    rrd = out / "mrea.rrd"
+    argv = ["crash", "--seat", "mrea", "--control", "vlea", "--pulse", "minor"]
+    assert cli.main([*argv, "--out", str(out), "--rrd", str(rrd), "--quiet"]) == 0
+    return out, rrd
+
+
+@pytest.mark.parametrize("which", ["crash_recording", "mrea_recording"])
+def test_crash_recording_matches_the_csv(which, request):
+    """Every crash.csv column is recorded as ``signals/<column>``, decimated to the
+    documented rate, with the CSV's values (issue 20 item 5.5: the CSV's names)."""
+    out, rrd = request.getfixturevalue(which)
     paths = entity_paths(rrd)
-    for p in (
-        "/signals/stroke_m",
-        "/signals/stroking_force_n",
-        "/signals/spring_cap/travel_m",
-        "/signals/spring_cap/bottomed",
-        "/signals/lumbar_load_n",
-        "/signals/floor_accel_m_s2",
-        "/signals/damper/current_a",
-        "/world/seat_frame",
-        "/world/spring_cap",
-    ):
+    for p in ("/world/seat_frame", "/world/spring_cap") if which == "crash_recording" else ():
         assert p in paths, p
     table = _csv(out / "crash.csv")
     series = read_scalars(rrd)
-    step = decimation(CALIBRATED.timestep_s, CRASH_RATE_HZ)  # the SH-60 seat's step
-    for entity, column in (
-        ("/signals/stroke_m", "stroke_m"),
-        ("/signals/spring_cap/travel_m", "spring_cap_travel_m"),
-        ("/signals/stroking_force_n", "damper_force_n"),
-    ):
-        t, values = series[entity]
+    dt = json.loads((out / "crash.json").read_text())["config"]["timestep_s"]
+    step = decimation(dt, CRASH_RATE_HZ)
+    assert len(table) > 8
+    for column in table:
+        if column == "time_s":
+            continue
+        t, values = series[f"/signals/{column}"]
         assert len(t) == math.ceil(len(table["time_s"]) / step)
         np.testing.assert_allclose(t, table["time_s"][::step], atol=1e-9)
         np.testing.assert_allclose(values, table[column][::step], rtol=1e-6, atol=1e-6)
+
+
+@pytest.mark.parametrize("which", ["crash_recording", "mrea_recording"])
+def test_a_crash_recording_holds_each_signal_once(which, request):
+    """Issue 20 item 5.5: no signal is recorded twice under two names (the damper's
+    force as ``damper/force_n`` and ``stroking_force_n``, its desired load as
+    ``damper/desired_n`` and ``desired_force_n``, the seat's acceleration as
+    ``channels/seat_z`` and ``seat_accel_m_s2``).  No two recorded series that vary are
+    the same array, nor one the other's negative or magnitude (constant series, e.g.
+    the zero lumbar load of the lumped occupant and the unused field-off current, are
+    no signal); and every recorded signal is in exactly one view of the blueprint."""
+    from seatmj.recording import signal_views
+
+    _, rrd = request.getfixturevalue(which)
+    series = {k: v for k, (_, v) in read_scalars(rrd).items() if k.startswith("/signals/")}
+    varying = {k: v for k, v in series.items() if np.ptp(v) > 0}
+    assert len(varying) >= 8, sorted(varying)
+    names = sorted(varying)
+    for i, a in enumerate(names):
+        for b in names[i + 1 :]:
+            va, vb = varying[a], varying[b]
+            if va.shape == vb.shape:
+                same = np.allclose(np.abs(va), np.abs(vb), rtol=1e-9, atol=1e-9)
+                assert not same, f"{a} and {b} record the same signal"
+    views = signal_views([k.lstrip("/") for k in series])
+    for path in series:
+        p = path.lstrip("/")
+        shown = [
+            t
+            for t, contents in views
+            for c in contents
+            if c == p or (c.endswith("/**") and p.startswith(c[:-2]))
+        ]
+        assert len(shown) == 1, (p, shown)
 
 
 def test_view_without_display_is_one_clear_line(crash_recording, monkeypatch, capsys):
@@ -179,18 +214,19 @@ def test_view_without_display_is_one_clear_line(crash_recording, monkeypatch, ca
     assert cli.main(["view", str(rrd.with_name("missing.rrd"))]) == 2
 
 
-_UNIT_SUFFIX = {"[m/s^2]": "_m_s2", "[N]": "_n", "[m]": "_m", "[A]": "_a"}
+_UNIT_SUFFIX = {"[m/s^2]": "_m_s2", "[m/s]": "_m_s", "[N]": "_n", "[m]": "_m", "[A]": "_a"}
 
 
-@pytest.mark.parametrize(
-    "kind", [dict(sweep=True), dict(crash=True, spring_cap=True), dict(crash=True, mrea=True)]
-)
-def test_blueprint_has_one_view_per_unit(kind):
+@pytest.mark.parametrize("which", ["sweep_recording", "crash_recording", "mrea_recording"])
+def test_blueprint_has_one_view_per_unit(which, request):
     """Issue 16 item 12: no view mixes units; each title names its unit, and every
-    entity in it carries that unit in its name (channels are all m/s^2)."""
+    entity in it carries that unit in its name (channels are all m/s^2).  The views
+    are those of the recorded signals."""
     from seatmj.recording import signal_views
 
-    views = signal_views(**kind)
+    _, rrd = request.getfixturevalue(which)
+    signals = [p.lstrip("/") for p in read_scalars(rrd) if p.startswith("/signals/")]
+    views = signal_views(signals, sweep=which == "sweep_recording")
     titles = [t for t, _ in views]
     assert len(set(titles)) == len(titles)
     for title, contents in views:
@@ -200,9 +236,12 @@ def test_blueprint_has_one_view_per_unit(kind):
             if suffix is None or path.endswith("/**"):
                 continue  # [-], [0/1] and the groups (channels, rollers: checked below)
             assert path.endswith(suffix), (title, path)
+            if suffix == "_m_s":
+                assert not path.endswith("_m_s2"), (title, path)
     flat = [c for _, cs in views for c in cs]
-    assert ("signals/damper/yield_force_n" in flat) == bool(kind.get("mrea"))
-    assert ("signals/damper/current_a" in flat) != bool(kind.get("mrea"))
+    mrea = which == "mrea_recording"
+    assert ("signals/yield_force_n" in flat) == mrea
+    assert ("signals/damper/current_a" in flat) != mrea
 
 
 def test_recorded_entities_carry_their_units(sweep_recording, crash_recording):
@@ -212,30 +251,13 @@ def test_recorded_entities_carry_their_units(sweep_recording, crash_recording):
         for path in read_scalars(rrd):
             if not path.startswith("/signals/") or path.startswith("/signals/channels/"):
                 continue
-            if path == "/signals/spring_cap/bottomed":
+            if path == "/signals/spring_cap_bottomed":
                 continue
-            assert path.endswith(("_n", "_m", "_m_s2", "_a")), path
+            assert path.endswith(("_n", "_m", "_m_s", "_m_s2", "_a")), path
 
 
-def test_mrea_crash_records_the_yield_force(tmp_path):
-    rrd = tmp_path / "mrea.rrd"
-    code = cli.main(
-        [
-            "crash",
-            "--seat",
-            "mrea",
-            "--control",
-            "passive",
-            "--pulse",
-            "minor",
-            "--out",
-            str(tmp_path / "o"),
-            "--rrd",
-            str(rrd),
-            "--quiet",
-        ]
-    )
-    assert code == 0
+def test_mrea_crash_records_the_yield_force(mrea_recording):
+    _, rrd = mrea_recording
     paths = entity_paths(rrd)
-    assert "/signals/damper/yield_force_n" in paths
+    assert "/signals/yield_force_n" in paths
     assert "/signals/damper/current_a" not in paths

@@ -244,8 +244,8 @@ def test_bad_ride_input_exits_2_with_one_line(args, message, tmp_path, capsys):
     [
         ("20,1e-4\n4,1e-4\n", "unsorted"),
         ("2,1e-4\n40,-1e-4\n", "must be >= 0"),
-        ("2,1e-4\n", "at least two rows"),
-        ("2,abc\n40,1e-4\n", "not two numbers"),
+        ("2,1e-4\n", "at least 2 data rows"),
+        ("2,abc\n40,1e-4\n", "line 2: a row must be 2 numbers"),
     ],
 )
 def test_bad_psd_file_exits_2(rows, message, tmp_path, capsys):

@@ -16,8 +16,9 @@ lumbar-load limit, and the SAE J211 filter for measured pulses.
   element of the dissertation's biodynamic model (Eqs. 1.5-1.14), so
   ``far_lumbar_pass`` is an engineering indicator, not a certification result.
 * **CFC filter**: SAE J211-1 (Appendix C) channel frequency class filter, a
-  second-order Butterworth run forward and backward (phaseless, -3 dB at
-  1.667 x CFC); CFC 60 is J211's class for vehicle and sled accelerations.
+  second-order Butterworth run forward and backward (a phaseless 4-pole filter,
+  -3 dB at 1.667 x CFC); CFC 60 is J211's class for vehicle and sled
+  accelerations.  It is refused below :func:`cfc_min_sample_rate_hz`.
 """
 
 from __future__ import annotations
@@ -28,6 +29,7 @@ import math
 import numpy as np
 from numba import njit
 from scipy.linalg import expm
+from scipy.optimize import brentq
 from scipy.signal import lfilter, lfilter_zi, lti
 
 from .errors import ParameterError
@@ -44,6 +46,15 @@ FAR_LUMBAR_LIMIT_N = 1500.0 * LBF
 PULSE_CFC = 60.0
 """Channel frequency class seatmj applies to pulse files by default (SAE J211 CFC 60:
 -3 dB at 100 Hz, the class for sled and vehicle accelerations)."""
+
+CFC_DESIGN_FACTOR = 2.0775
+"""SAE J211-1 Appendix C: the filter's design frequency ``wd = 2 pi 2.0775 CFC`` [-]."""
+CFC_MINUS_3DB_FACTOR = (math.sqrt(2.0) - 1.0) ** 0.25 * CFC_DESIGN_FACTOR
+"""The -3 dB frequency of the forward-backward filter over the CFC, in the analog limit
+(``1 / (1 + (f / (2.0775 CFC))^4) = 1 / sqrt 2``): 1.6667 [-] (J211's 1.667)."""
+CFC_MAX_CUTOFF_SHIFT = 0.05
+"""Largest rise of the digital filter's -3 dB frequency over J211's 1.667 CFC that
+seatmj accepts [-] (the sampling-rate rule of :func:`cfc_min_sample_rate_hz`)."""
 
 
 def dri_response(time, accel, omega: float = DRI_OMEGA_RAD_S, zeta: float = DRI_ZETA):
@@ -135,6 +146,48 @@ def far_lumbar_pass(peak_lumbar_n: float | None) -> bool | None:
     return bool(peak_lumbar_n <= FAR_LUMBAR_LIMIT_N)
 
 
+def cfc_minus_3db_hz(sample_rate_hz: float, cfc: float = PULSE_CFC) -> float:
+    """The -3 dB frequency [Hz] of :func:`cfc_filter` at ``sample_rate_hz``.
+
+    The filter's two passes have the gain ``1 / (1 + (tan(pi f T) / tan(wd T / 2))^4)``
+    (the bilinear transform prewarped at ``wd``, ``T = 1 / fs``), so its -3 dB
+    frequency solves ``tan(pi f T) = k tan(wd T / 2)``, ``k = (sqrt2 - 1)^(1/4)``:
+    1.667 CFC when ``T -> 0``, higher as the prewarped ``tan(wd T / 2)`` grows
+    towards its pole at ``wd T / 2 = pi / 2`` (``fs = 2 x 2.0775 CFC``, 249 Hz for
+    CFC 60), where the design formula stops being a low-pass filter.
+    """
+    half = math.pi * CFC_DESIGN_FACTOR * cfc / sample_rate_hz  # wd T / 2
+    if not 0.0 < half < 0.5 * math.pi:
+        return math.inf
+    k = CFC_MINUS_3DB_FACTOR / CFC_DESIGN_FACTOR
+    return math.atan(k * math.tan(half)) * sample_rate_hz / math.pi
+
+
+def cfc_min_sample_rate_hz(cfc: float = PULSE_CFC) -> float:
+    """The lowest sampling rate [Hz] :func:`cfc_filter` accepts for ``cfc``: 604 Hz for
+    CFC 60 (10.06 CFC, 6.04 times the -3 dB frequency).
+
+    The rule comes from the filter's own maths (:func:`cfc_minus_3db_hz`): the
+    digital filter's -3 dB frequency may rise at most :data:`CFC_MAX_CUTOFF_SHIFT`
+    (5 %) above J211's analog 1.667 CFC; the prewarped ``tan(wd T / 2)`` is then
+    0.76, well inside its valid range (below its pole at ``wd T / 2 = pi / 2``), and
+    the gain at the CFC itself is within 0.3 dB of the analog filter's.  Sampled at
+    1 kHz the -3 dB frequency is 1.8 % high, at 10 kHz 0.02 %.  Sources: SAE J211-1's
+    own text was not at hand; implementations of its Appendix C filter ask for about
+    this rate: FlexPro (Weisang) requires a sampling rate above 6 times the -3 dB
+    frequency (600 Hz for CFC 60), Altair's saefilt95 (J211-1 1995) at least 10 times
+    the CFC (600 Hz).  Recording faster is good practice; seatmj filters the samples
+    it is given and refuses only a rate at which the filter departs from J211's
+    response by more than 5 % in its -3 dB frequency.
+    """
+    if not cfc > 0:
+        raise ParameterError(f"CFC must be positive, got {cfc}")
+    limit = (1.0 + CFC_MAX_CUTOFF_SHIFT) * CFC_MINUS_3DB_FACTOR * cfc
+    lo = 2.0 * CFC_DESIGN_FACTOR * cfc  # the pole of tan(wd T / 2)
+    # the -3 dB frequency falls monotonically with the rate: bisect on it
+    return float(brentq(lambda fs: cfc_minus_3db_hz(fs, cfc) - limit, lo * (1 + 1e-9), 1e3 * lo))
+
+
 def cfc_filter(x, sample_rate_hz: float, cfc: float = PULSE_CFC) -> np.ndarray:
     """SAE J211-1 channel frequency class filter of a uniformly sampled signal.
 
@@ -143,17 +196,22 @@ def cfc_filter(x, sample_rate_hz: float, cfc: float = PULSE_CFC) -> np.ndarray:
     with ``a0 = a2 = wa^2 / D``, ``a1 = 2 a0``, ``b1 = -2 (wa^2 - 1) / D``,
     ``b2 = (-1 + sqrt2 wa - wa^2) / D``, ``D = 1 + sqrt2 wa + wa^2``, run forward
     and then backward (phaseless; gain ``1 / (1 + (f / (2.0775 CFC))^4)``, -3 dB at
-    1.667 CFC).  Needs at least 10 samples per period of the -3 dB frequency.
+    1.667 CFC).  Needs a sampling rate of at least :func:`cfc_min_sample_rate_hz`
+    (604 Hz for CFC 60): there the digital -3 dB frequency is 5 % above 1.667 CFC.
     """
     x = np.asarray(x, dtype=float)
     if not cfc > 0:
         raise ParameterError(f"CFC must be positive, got {cfc}")
-    if not sample_rate_hz >= 10.0 * 1.667 * cfc:
+    if not math.isfinite(sample_rate_hz):
+        raise ParameterError(f"sampling rate must be finite, got {sample_rate_hz} Hz")
+    need = cfc_min_sample_rate_hz(cfc)
+    if not sample_rate_hz >= need:
         raise ParameterError(
-            f"sampling at {sample_rate_hz:g} Hz is too slow for CFC {cfc:g} "
-            f"(needs >= {10 * 1.667 * cfc:g} Hz)"
+            f"sampling at {sample_rate_hz:g} Hz is too slow for CFC {cfc:g} (needs >= "
+            f"{need:.0f} Hz: the filter's -3 dB frequency would be more than "
+            f"{100 * CFC_MAX_CUTOFF_SHIFT:g} % above {CFC_MINUS_3DB_FACTOR * cfc:.0f} Hz)"
         )
-    wd = 2.0 * math.pi * 2.0775 * cfc
+    wd = 2.0 * math.pi * CFC_DESIGN_FACTOR * cfc
     wa = math.tan(wd / sample_rate_hz / 2.0)
     d = 1.0 + math.sqrt(2.0) * wa + wa * wa
     a0 = wa * wa / d

@@ -15,6 +15,7 @@ import numpy as np
 from numba import carray, njit
 
 from .errors import ParameterError
+from .io import read_table_csv
 from .kernel.intrinsics import as_f64_ptr
 from .kernel.block import FIELDS, LAYOUT_KEY, Slot, register_layout_reader
 from .published import ROTOR_1P_HZ, ROTOR_4P_HZ, ROTOR_8P_HZ
@@ -370,20 +371,7 @@ def read_psd_csv(path) -> tuple[np.ndarray, np.ndarray]:
     Returns (frequency [Hz], PSD [g^2/Hz]) as given; clear errors for a file
     that is missing, malformed, non-finite, negative or not strictly sorted.
     """
-    path = Path(path)
-    if not path.is_file():
-        raise ParameterError(f"PSD file not found: {path}")
-    lines = path.read_text().strip().splitlines()
-    if not lines or [c.strip() for c in lines[0].split(",")] != ["frequency_hz", "psd_g2_per_hz"]:
-        raise ParameterError(
-            f"PSD file {path} must start with the header frequency_hz,psd_g2_per_hz"
-        )
-    try:
-        data = np.array([[float(v) for v in ln.split(",")] for ln in lines[1:] if ln.strip()])
-    except ValueError:
-        raise ParameterError(f"PSD file {path} has a row that is not two numbers") from None
-    if data.ndim != 2 or data.shape[1] != 2 or data.shape[0] < 2:
-        raise ParameterError(f"PSD file {path} needs at least two rows of two numbers")
+    data = read_table_csv(Path(path), ("frequency_hz", "psd_g2_per_hz"), "PSD file", min_rows=2)
     f, g = data[:, 0], data[:, 1]
     if not (np.all(np.isfinite(f)) and np.all(np.isfinite(g))):
         raise ParameterError(f"PSD file {path} has non-finite values")

@@ -21,14 +21,18 @@ value :data:`STUCK_SAMPLES` samples in a row; only with noisy, i.e.
 ``realistic``, sensors: a noise-free sensor cannot be told stuck from still)
 makes it fall back to its safe state until its inputs are good again:
 
-* vibration laws (skyhook, groundhook): field off, 0 A;
-* crash laws (VLEA, VPEA, CLA, stroke-target): a constant, sensor-free yield
-  force (:func:`safe_yield_n`: the law's 14.5 g load; the VPEA's notch load).
+* vibration laws (skyhook, groundhook, a user's): field off, 0 A;
+* crash laws: a constant, sensor-free yield force, the law's own safe state
+  (:meth:`seatmj.laws.Law.safe_state`): VLEA, CLA and stroke-target their 14.5 g
+  load, the VPEA its notch load, a user's crash law the ``safe_yield_n`` it
+  declares or else seatmj's default, ``CONSTANT_YIELD_N`` (5.9 kN).
 
 Field off and constant current, passive and constant yield read no sensor and
 never fall back.  Every fault start/end and every fallback start/end is logged,
 with its time, in the run's block by the compiled kernel (compiled code cannot
-raise) and reported by :func:`fault_report` in the result JSON.
+raise) and reported by :func:`fault_report` in the result JSON, each fallback with
+the safe state it used (``safe_state``, ``safe_yield_n``; with the law,
+``safe_yield_source``).
 """
 
 from __future__ import annotations
@@ -37,6 +41,7 @@ import math
 from dataclasses import dataclass
 
 import mujoco
+import numpy as np
 from numba import njit
 
 from .damper import lag_coefficient
@@ -64,7 +69,8 @@ from .kernel.block import (
     register_layout_reader,
     write_fields,
 )
-from .laws import REGISTRY, Cla, CrashLaw, Law, StrokeTarget, Vlea, Vpea
+from .laws import REGISTRY, Law
+from .laws.base import CONSTANT_YIELD, FIELD_OFF
 from .sensors import IDEAL, SensorModel, estimate
 
 FAULT_KINDS = ("power-loss", "sensor-nan", "sensor-stuck", "sensor-dropout")
@@ -140,12 +146,21 @@ class Fault:
             if self.sensor is not None or self.duration_s is not None:
                 raise ParameterError("a power-loss fault takes only a time: power-loss@T")
             return
+        if self.sensor is None:
+            raise ParameterError(
+                f"{self.kind} needs a sensor: {self.kind}@T:SENSOR, SENSOR one of "
+                f"{', '.join(SENSORS)}"
+            )
         if self.sensor not in SENSORS:
             raise ParameterError(
                 f"{self.kind} needs a sensor, one of {', '.join(SENSORS)}; got {self.sensor!r}"
             )
         if self.kind == "sensor-dropout":
             d = self.duration_s
+            if d is None:
+                raise ParameterError(
+                    "a dropout needs a duration: sensor-dropout@T:SENSOR:DURATION (seconds)"
+                )
             if not (isinstance(d, (int, float)) and 0 < d <= MAX_FAULT_TIME_S):
                 raise ParameterError(
                     f"a dropout needs a duration within 0-{MAX_FAULT_TIME_S:g} s "
@@ -223,25 +238,41 @@ def check_faults(faults) -> None:
             raise ParameterError(f"faults must be seatmj.faults.Fault objects, got {f!r}")
 
 
-def safe_yield_n(controller: Law) -> float:
-    """The constant yield force [N] a crash law falls back to on a sensor fault.
+def check_applicable(faults, controller: Law, has_damper: bool, run_s: float | None = None):
+    """Refuse a fault that cannot act on this run (one line, the user's words).
 
-    VLEA, CLA and stroke-target: their 14.5 g load (the VLEA load, the CLA and
-    stroke-target caps); VPEA: its notch load (its lowest).  This needs no
-    sensor: the MREA's yield resists whatever the velocity is.  0 for the
-    vibration laws (their safe state is field off).
+    A sensor fault must hit an input the law reads (``Law.inputs``); a power loss needs
+    a seat with a controllable damper and a law that drives its coil (``Law.powered``);
+    with ``run_s`` [s], every fault must start before the run ends.
     """
-    if isinstance(controller, Vlea):
-        return controller.load_n
-    if isinstance(controller, Cla):
-        return controller.cap_n
-    if isinstance(controller, StrokeTarget):
-        return controller.cap
-    if isinstance(controller, Vpea):
-        return min(controller.start_n, controller.notch_n, controller.end_n)
-    if isinstance(controller, CrashLaw):
-        return 0.0
-    return 0.0
+    for f in faults:
+        if f.kind == "power-loss":
+            if not has_damper:
+                raise ParameterError(
+                    f"fault {f.spec()} cannot act: this seat has no controllable damper"
+                )
+            if not controller.powered:
+                raise ParameterError(
+                    f"fault {f.spec()} cannot act: the {controller.name!r} law never "
+                    "drives the coil (it is already unpowered)"
+                )
+        elif f.sensor not in controller.inputs:
+            reads = ", ".join(controller.inputs) or "no sensor"
+            raise ParameterError(
+                f"fault {f.spec()} cannot act: the {controller.name!r} law does not read "
+                f"the {f.sensor} sensor (it reads {reads})"
+            )
+        if run_s is not None and not f.time_s < run_s:
+            raise ParameterError(
+                f"fault {f.spec()} cannot act: it starts at {f.time_s:g} s and the run "
+                f"ends at {run_s:.4g} s"
+            )
+
+
+def safe_yield_n(controller: Law) -> float:
+    """The constant yield force [N] a crash law falls back to on a sensor fault: the
+    law's own (:meth:`seatmj.laws.Law.safe_state`); 0 for a vibration law (field off)."""
+    return controller.safe_state().yield_n
 
 
 def encode(
@@ -295,11 +326,15 @@ def block_fields(timestep_s: float, controller: Law, faults=(), sensors=IDEAL) -
     return block
 
 
-def fault_report(model: mujoco.MjModel, block: np.ndarray, faults=()) -> dict:
+def fault_report(model: mujoco.MjModel, block: np.ndarray, faults=(), controller=None) -> dict:
     """The faults (when each started and ended) and the law's fallbacks of a run so far.
 
     ``{"faults": [...], "fallbacks": [...], "events_lost": n}``; a fallback still
     active at the end has ``end_s`` None; a fault never reached has ``started_s`` None.
+    Each fallback names its safe state: ``safe_state``, ``safe_yield_n`` (the yield
+    [N] the kernel held, read from the run's block: the law's safe yield within the
+    damper's range; None for field off) and, given the run's ``controller``,
+    ``safe_yield_source`` (where the law's number comes from).
     """
     fb = kernel.fault_base(model.nbody, model.nv)
     ud = block
@@ -309,6 +344,12 @@ def fault_report(model: mujoco.MjModel, block: np.ndarray, faults=()) -> dict:
     out = [dict(f.to_dict(), started_s=None, ended_s=None) for f in faults]
     fallbacks: list[dict] = []
     crash_law = ud[kernel.LAW_CRASH] != 0.0
+    # as the kernel holds it (kernel.step: the safe yield clipped to [0, I_MAX])
+    held = min(max(float(ud[fb + kernel.FS_SAFE]), 0.0), float(ud[kernel.I_MAX]))
+    safe = {"safe_state": CONSTANT_YIELD if crash_law else FIELD_OFF}
+    safe["safe_yield_n"] = held if crash_law else None
+    if controller is not None:
+        safe["safe_yield_source"] = controller.safe_state().source
     for t, ev, code, sensor in rows:
         ev, code, sensor = int(ev), int(code), int(sensor)
         if ev == kernel.EV_FAULT and code < len(out):
@@ -322,7 +363,7 @@ def fault_report(model: mujoco.MjModel, block: np.ndarray, faults=()) -> dict:
                     "end_s": None,
                     "reason": _REASONS.get(code, str(code)),
                     "sensor": SENSORS[sensor] if 0 <= sensor < len(SENSORS) else None,
-                    "safe_state": "constant yield" if crash_law else "field off",
+                    **safe,
                 }
             )
         elif ev == kernel.EV_RESUME and fallbacks:

@@ -22,7 +22,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .errors import SeatmjError
+from .errors import ParameterError, SeatmjError
 
 if TYPE_CHECKING:
     from .crash import CrashResult
@@ -93,38 +93,53 @@ def check_output_file(path: Path, what: str = "output file") -> Path:
     return path
 
 
-def read_table_csv(path: Path, header: tuple[str, ...], what: str = "file") -> np.ndarray:
+def read_table_csv(
+    path: Path, header: tuple[str, ...], what: str = "file", min_rows: int = 1
+) -> np.ndarray:
     """Read a CSV of numbers under the one-line ``header``; rows as a float array.
 
-    A UTF-8 byte-order mark (as spreadsheet programs write) is accepted; blank
-    lines are skipped.  Clear errors name a missing file, a folder, a FIFO or
-    other non-regular file, unreadable text, a wrong header and a bad row.
+    The one reader of seatmj's input tables (pulse files, PSD files). A UTF-8
+    byte-order mark (as spreadsheet programs write) is accepted; blank lines are
+    skipped. One-line errors (:class:`~seatmj.errors.ParameterError`) name a
+    missing file, a folder, a FIFO or other non-regular file, unreadable text, a
+    wrong header, fewer than ``min_rows`` rows, a bad row (with its line number and
+    text) and a non-finite value (with its line).
     """
     path = Path(path)
     try:
         mode = path.stat().st_mode
     except FileNotFoundError:
-        raise SeatmjError(f"{what} not found: {path}") from None
+        raise ParameterError(f"{what} not found: {path}") from None
     except OSError as exc:
-        raise SeatmjError(f"cannot read {what} {path}: {exc.strerror or exc}") from None
+        raise ParameterError(f"cannot read {what} {path}: {exc.strerror or exc}") from None
     if stat.S_ISDIR(mode):
-        raise SeatmjError(f"{what} {path} is a folder, not a CSV file")
+        raise ParameterError(f"{what} {path} is a folder, not a CSV file")
     if not stat.S_ISREG(mode):
-        raise SeatmjError(f"{what} {path} is not a regular file (a FIFO, socket or device)")
+        raise ParameterError(f"{what} {path} is not a regular file (a FIFO, socket or device)")
     try:
         with path.open(newline="", encoding="utf-8-sig") as fh:
-            rows = [r for r in csv.reader(fh) if r and any(c.strip() for c in r)]
-    except (OSError, UnicodeDecodeError) as exc:
-        raise SeatmjError(f"cannot read {what} {path}: {exc}") from None
-    if not rows or tuple(c.strip() for c in rows[0]) != tuple(header):
-        raise SeatmjError(f"{what} {path} must start with the header '{','.join(header)}'")
-    try:
-        data = np.array([[float(c) for c in r] for r in rows[1:]], dtype=float)
-    except ValueError:
-        raise SeatmjError(f"{what} {path} has a row that is not {len(header)} numbers") from None
-    if data.size and (data.ndim != 2 or data.shape[1] != len(header)):
-        raise SeatmjError(f"{what} {path} has a row that is not {len(header)} numbers")
-    return data.reshape(-1, len(header))
+            reader = csv.reader(fh)
+            rows = [(reader.line_num, r) for r in reader if r and any(c.strip() for c in r)]
+    except (OSError, UnicodeDecodeError, csv.Error) as exc:
+        raise ParameterError(f"cannot read {what} {path}: {exc}") from None
+    if not rows or tuple(c.strip() for c in rows[0][1]) != tuple(header):
+        raise ParameterError(f"{what} {path} must start with the header '{','.join(header)}'")
+    n = len(header)
+    data = np.empty((len(rows) - 1, n))
+    for i, (line, row) in enumerate(rows[1:]):
+        try:
+            if len(row) != n:
+                raise ValueError
+            data[i] = [float(c) for c in row]
+        except ValueError:
+            raise ParameterError(
+                f"{what} {path}, line {line}: a row must be {n} numbers, got {','.join(row)!r}"
+            ) from None
+        if not np.all(np.isfinite(data[i])):
+            raise ParameterError(f"{what} {path}, line {line}: non-finite value")
+    if data.shape[0] < min_rows:
+        raise ParameterError(f"{what} {path} needs at least {min_rows} data rows, got {data.shape[0]}")
+    return data
 
 
 def atomic_write(path: Path, write: Callable[[Path], None]) -> Path:

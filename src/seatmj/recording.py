@@ -10,21 +10,28 @@ absolute accelerations [m/s^2], the transmissibilities are [-]:
 
 * ``world/<body>`` - body pose over time (floor frame), ``world/<body>/<geom>``
   the geom's shape at its fixed pose in the body;
-* ``signals/floor_accel_m_s2``, ``signals/damper/force_n``,
-  ``signals/damper/desired_n``, ``signals/damper/current_a`` (the MREA seat:
-  ``signals/damper/yield_force_n``, its yield force), ``signals/stroke_m``,
-  ``signals/spring_cap/travel_m``, ``signals/spring_cap/bottomed`` (0/1),
-  ``signals/rollers/<roller>_n`` (roller contact normal force),
+* ``signals/rollers/<roller>_n`` (roller contact normal force),
   ``signals/channels/<channel>`` (absolute accelerations, named sensors);
-  crash: ``signals/stroking_force_n``, ``signals/desired_force_n``,
-  ``signals/lumbar_load_n``, ``signals/seat_accel_m_s2``;
-* sweeps: ``sweep/point_<i>/<channel>``, ``.../floor_accel_m_s2``,
-  ``.../damper_force_n``, the steady-state window of frequency point ``i``
-  (its own ``sim_time``), ``sweep/transmissibility/<channel>`` the curves on
-  the ``frequency_index`` timeline (and ``sweep/frequency_hz``).
+* sweeps: ``signals/floor_accel_m_s2``, ``signals/damper/force_n``,
+  ``signals/damper/desired_n``, ``signals/damper/current_a``,
+  ``signals/stroke_m`` (the last point's window), ``sweep/point_<i>/<channel>``,
+  ``.../floor_accel_m_s2``, ``.../damper_force_n``, the steady-state window of
+  frequency point ``i`` (its own ``sim_time``), ``sweep/transmissibility/<channel>``
+  the curves on the ``frequency_index`` timeline (and ``sweep/frequency_hz``);
+* crash: one series per signal, named as crash.csv's columns
+  (:func:`seatmj.crash.summary.crash_series`): ``signals/<column>`` for each
+  (``floor_accel_m_s2``, ``floor_vel_m_s``, ``seat_accel_m_s2``, ``stroke_m``,
+  ``stroke_rate_m_s``, ``damper_force_n``, ``desired_force_n``, ``stop_force_n``,
+  ``lumbar_load_n``; the MREA seat ``yield_force_n``; the SH-60 seats
+  ``mr_damper_force_n``, the retrofit ``spring_cap_travel_m``,
+  ``spring_cap_rate_m_s``, ``spring_cap_bottomed`` (0/1)), and what the CSV does
+  not hold: the channels other than the seat's (its acceleration is
+  ``seat_accel_m_s2``), the rollers, and on the SH-60 seats the MR damper's
+  ``signals/damper/desired_n`` and ``signals/damper/current_a``.
 
 The default blueprint puts the 3D view beside one time-series view per unit
-(:func:`signal_views`): a plot never mixes newtons, metres and m/s^2.
+(:func:`signal_views`, from the recorded paths' unit suffixes): a plot never
+mixes newtons, metres and m/s^2.
 
 Timelines: ``sim_time`` (duration, seconds), ``frequency_index`` (sequence).
 """
@@ -37,6 +44,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+from .crash.summary import seat_channel
 from .errors import SeatmjError
 from .models import Plant
 
@@ -183,33 +191,46 @@ def roller_forces(
     return out
 
 
-def signal_views(
-    crash: bool = False, mrea: bool = False, spring_cap: bool = False, sweep: bool = False
-) -> list[tuple[str, list[str]]]:
-    """The default blueprint's time-series views: (title with unit, entity paths).
+UNIT_VIEWS = (
+    ("accelerations [m/s^2]", "_m_s2"),
+    ("velocities [m/s]", "_m_s"),
+    ("forces [N]", "_n"),
+    ("stroke and travel [m]", "_m"),
+    ("damper current [A]", "_a"),
+)
+"""The blueprint's time-series views by unit: (title, entity path suffix), matched in
+this order (``_m_s2`` before ``_m_s`` before ``_m``)."""
+CHANNELS, ROLLERS = "signals/channels/", "signals/rollers/"
 
-    One view per unit, so no signal is a flat line under a larger one in
-    another unit.
-    """
-    accel = ["signals/channels/**", "signals/floor_accel_m_s2"]
-    forces = ["signals/damper/force_n", "signals/damper/desired_n", "signals/rollers/**"]
-    lengths = ["signals/stroke_m"]
-    if crash:
-        accel.append("signals/seat_accel_m_s2")
-        forces += ["signals/stroking_force_n", "signals/desired_force_n", "signals/lumbar_load_n"]
-    if mrea:
-        forces.append("signals/damper/yield_force_n")
-    if spring_cap:
-        lengths.append("signals/spring_cap/travel_m")
-    views = [
-        ("accelerations [m/s^2]", accel),
-        ("forces [N]", forces),
-        ("stroke and travel [m]", lengths),
-    ]
-    if not mrea:
-        views.append(("damper current [A]", ["signals/damper/current_a"]))
-    if spring_cap:
-        views.append(("spring caps at the column tops [0/1]", ["signals/spring_cap/bottomed"]))
+
+def unit_suffix(path: str) -> str | None:
+    """The unit suffix of a signal's entity path (:data:`UNIT_VIEWS`); channels are
+    accelerations; None: a 0/1 flag."""
+    if path.startswith(CHANNELS):
+        return "_m_s2"
+    return next((u for _, u in UNIT_VIEWS if path.endswith(u)), None)
+
+
+def signal_views(signals, sweep: bool = False) -> list[tuple[str, list[str]]]:
+    """The default blueprint's time-series views of the recorded ``signals`` (entity
+    paths under ``signals/``): (title with unit, entity paths), one view per unit, so
+    no signal is a flat line under a larger one in another unit.  The channels and
+    the rollers are shown as their groups; a signal without a unit (the spring caps'
+    0/1 state) gets a view of its own."""
+    signals = list(dict.fromkeys(signals))
+    views = []
+    for title, unit in UNIT_VIEWS:
+        contents = [p for p in signals if unit_suffix(p) == unit and not p.startswith(CHANNELS)]
+        contents = [p for p in contents if not p.startswith(ROLLERS)]
+        if unit == "_m_s2" and any(p.startswith(CHANNELS) for p in signals):
+            contents.insert(0, CHANNELS + "**")
+        if unit == "_n" and any(p.startswith(ROLLERS) for p in signals):
+            contents.append(ROLLERS + "**")
+        if contents:
+            views.append((title, contents))
+    for p in signals:
+        if unit_suffix(p) is None:
+            views.append((f"{p.rsplit('/', 1)[-1].replace('_', ' ')} [0/1]", [p]))
     if sweep:
         views.append(("transmissibility |T| [-]", ["sweep/transmissibility/**"]))
     return views
@@ -269,7 +290,7 @@ def record_sweep(result, plant: Plant, path: Path, rate_hz: float = SWEEP_RATE_H
     # the last point's window also drives the 3D view and the signal plots
     last = result.points[-1].window
     sl = slice(None, None, step)
-    _send_signals(rec, plant, last, sl)
+    signals = _send_signals(rec, plant, last, sl)
     _send_poses(rec, plant.model, last.time[sl], last.qpos[sl])
     seq = np.arange(len(result.frequency_hz))
     for name, values in result.transmissibility.items():
@@ -283,32 +304,39 @@ def record_sweep(result, plant: Plant, path: Path, rate_hz: float = SWEEP_RATE_H
         indexes=[rr.TimeColumn("frequency_index", sequence=seq)],
         columns=rr.Scalars.columns(scalars=result.frequency_hz),
     )
-    rec.send_blueprint(_blueprint(signal_views(sweep=True)))
+    rec.send_blueprint(_blueprint(signal_views(signals, sweep=True)))
     _save(rec, path)
     return path
 
 
-def _send_signals(
-    rec, plant: Plant, trace, sl, stroke: bool = True, pose_sl=None, mrea: bool = False
-) -> None:
+def _send_signals(rec, plant: Plant, trace, sl) -> list[str]:
+    """A sweep window's signals from the step log; returns the entity paths sent."""
     t = trace.time[sl]
     a0 = trace.floor_accel[sl]
-    _send_scalars(rec, "signals/floor_accel_m_s2", t, a0)
-    _send_scalars(rec, "signals/damper/force_n", t, trace.column("damper_force")[sl])
-    desired = trace.column("desired_force")[sl]
-    _send_scalars(rec, "signals/damper/desired_n", t, np.nan_to_num(desired, nan=0.0))
-    # the log's "current" column holds the MREA's yield force [N] (kernel.LOG_COLUMNS)
-    current = "signals/damper/yield_force_n" if mrea else "signals/damper/current_a"
-    _send_scalars(rec, current, t, trace.column("current")[sl])
+    desired = np.nan_to_num(trace.column("desired_force")[sl], nan=0.0)
     p = plant.ports
-    if stroke:
-        _send_scalars(rec, "signals/stroke_m", t, p.stroke_sign * trace.qpos[sl, p.piston_qpos])
+    out = {
+        "signals/floor_accel_m_s2": a0,
+        "signals/damper/force_n": trace.column("damper_force")[sl],
+        "signals/damper/desired_n": desired,
+        "signals/damper/current_a": trace.column("current")[sl],
+        "signals/stroke_m": p.stroke_sign * trace.qpos[sl, p.piston_qpos],
+    }
     for ch in plant.channels:
         values = trace.sensordata[sl, plant.channel_index(ch)] + (a0 if ch.absolute else 0.0)
-        _send_scalars(rec, f"signals/channels/{ch.name}", t, values)
-    ps = sl if pose_sl is None else pose_sl
-    for name, f in roller_forces(plant.model, trace.qpos[ps], trace.qvel[ps]).items():
-        _send_scalars(rec, f"signals/rollers/{name}_n", trace.time[ps], f)
+        out[f"{CHANNELS}{ch.name}"] = values
+    for path, values in out.items():
+        _send_scalars(rec, path, t, values)
+    return [*out, *_send_rollers(rec, plant, trace, sl)]
+
+
+def _send_rollers(rec, plant: Plant, trace, sl) -> list[str]:
+    """The rollers' contact normal forces at the samples ``sl``; the paths sent."""
+    paths = []
+    for name, f in roller_forces(plant.model, trace.qpos[sl], trace.qvel[sl]).items():
+        paths.append(f"{ROLLERS}{name}_n")
+        _send_scalars(rec, paths[-1], trace.time[sl], f)
+    return paths
 
 
 def record_crash(
@@ -319,7 +347,14 @@ def record_crash(
     rate_hz: float = CRASH_RATE_HZ,
     pose_rate_hz: float = POSE_RATE_HZ,
 ) -> Path:
-    """Record a crash drop: the seat in 3D and the crash CSV's columns over time."""
+    """Record a crash drop: the seat in 3D and the crash CSV's columns over time.
+
+    One series per signal: every column of crash.csv (``result.series``) as
+    ``signals/<column>``, then only what the CSV does not hold: the channels other
+    than the seat's (:func:`seatmj.crash.summary.seat_channel`, recorded as
+    ``seat_accel_m_s2``), on the SH-60 seats the MR damper's desired force and current
+    (its force is ``mr_damper_force_n``), and the rollers (at the pose rate).
+    """
     path = Path(path)
     rec = _stream(path)
     _log_geoms(rec, plant.model)
@@ -328,20 +363,23 @@ def record_crash(
     pose_sl = slice(None, None, decimation(plant.model.opt.timestep, pose_rate_hz))
     s = result.series
     t = s["time_s"][sl]
-    # the MREA seat's damper is the crash MREA: the log's "current" is its yield force [N]
-    mrea = result.config.get("seat") == "mrea"
-    _send_signals(rec, plant, trace, sl, stroke=False, pose_sl=pose_sl, mrea=mrea)
-    _send_scalars(rec, "signals/stroke_m", t, s["stroke_m"][sl])
-    _send_scalars(rec, "signals/stroking_force_n", t, s["damper_force_n"][sl])
-    _send_scalars(rec, "signals/desired_force_n", t, s["desired_force_n"][sl])
-    _send_scalars(rec, "signals/lumbar_load_n", t, s["lumbar_load_n"][sl])
-    _send_scalars(rec, "signals/seat_accel_m_s2", t, s["seat_accel_m_s2"][sl])
-    cap = "spring_cap_travel_m" in s
-    if cap:
-        _send_scalars(rec, "signals/spring_cap/travel_m", t, s["spring_cap_travel_m"][sl])
-        _send_scalars(rec, "signals/spring_cap/bottomed", t, s["spring_cap_bottomed"][sl])
+    out = {f"signals/{name}": v[sl] for name, v in s.items() if name != "time_s"}
+    a0 = s["floor_accel_m_s2"][sl]
+    seat = seat_channel(plant)
+    for ch in plant.channels:
+        if ch != seat:
+            values = trace.sensordata[sl, plant.channel_index(ch)] + (a0 if ch.absolute else 0.0)
+            out[f"{CHANNELS}{ch.name}"] = values
+    # the MREA seat's damper is the crash MREA: its force, load and yield are the CSV's
+    if result.config.get("seat") != "mrea":
+        desired = np.nan_to_num(trace.column("desired_force")[sl], nan=0.0)
+        out["signals/damper/desired_n"] = desired
+        out["signals/damper/current_a"] = trace.column("current")[sl]
+    for name, values in out.items():
+        _send_scalars(rec, name, t, values)
+    signals = [*out, *_send_rollers(rec, plant, trace, pose_sl)]
     _send_poses(rec, plant.model, trace.time[pose_sl], trace.qpos[pose_sl])
-    rec.send_blueprint(_blueprint(signal_views(crash=True, mrea=mrea, spring_cap=cap)))
+    rec.send_blueprint(_blueprint(signal_views(signals)))
     _save(rec, path)
     return path
 

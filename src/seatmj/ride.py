@@ -36,7 +36,8 @@ from .defaults import (
 )
 from .errors import ParameterError
 from .excitation import CockpitSpectrum, cockpit_preset
-from .faults import Fault
+from .faults import Fault, check_applicable
+from .sweep import MAX_SWEEP_BYTES
 from .models import Plant
 from .progress import Progress
 from .runners import SweepJob, build_damper, build_plant, job_controller
@@ -157,6 +158,25 @@ class RideResult:
         return {"config": self.config, "metrics": self.metrics, **self.summary, "stats": self.stats}
 
 
+MAX_RIDE_BYTES = MAX_SWEEP_BYTES
+"""Memory budget of a ride's step data [bytes], the sweep's: every step's time, floor
+and channel accelerations are kept (the metrics and ride.csv use them), with the
+floor's sampled table and the weighted copies the metrics make."""
+
+
+def check_ride_memory(plant, nsteps: int, dt: float) -> None:
+    """Refuse, before stepping, a ride whose step data would exceed ``MAX_RIDE_BYTES``."""
+    nch = len(plant.channels)
+    need = 8.0 * nsteps * (2 * (nch + 2) + 2)  # kept + weighted copies; floor table (a, v)
+    if need > MAX_RIDE_BYTES:
+        longest = MAX_RIDE_BYTES / (8.0 * (2 * (nch + 2) + 2)) * dt
+        raise ParameterError(
+            f"a {nsteps * dt:.4g} s ride would hold about {need / 1024**3:.3g} GiB of step data "
+            f"(timestep {dt:g} s); the budget is {MAX_RIDE_BYTES / 1024**3:.3g} GiB, about "
+            f"{longest:.0f} s of this seat: use a shorter --duration"
+        )
+
+
 def run_ride(job: RideJob, progress: bool = False) -> RideResult:
     """Run a ride job and return its result (configuration, metrics and signals)."""
     seat_job = job.seat_job()
@@ -167,12 +187,21 @@ def run_ride(job: RideJob, progress: bool = False) -> RideResult:
     fs = 1.0 / dt
     cockpit = job.cockpit
     nsteps = round((job.settle_s + job.duration_s) / dt)
+    check_ride_memory(plant, nsteps, dt)
     floor = cockpit.sample(nsteps * dt, dt)  # refuses content at or above Nyquist
     for name in ("Wk", "Wd"):  # refuses a sample rate the weightings cannot use
         iso2631.get_weighting(name).sos(fs)
     if nsteps - round(job.settle_s / dt) < 2:
         raise ParameterError(f"ride duration {job.duration_s} s is shorter than two time steps")
+    decimation = round(fs / job.csv_rate_hz)
+    if decimation < 1 or not math.isclose(fs / decimation, job.csv_rate_hz, rel_tol=1e-9):
+        raise ParameterError(
+            f"ride.csv is sampled from the simulation's steps ({fs:g} Hz, timestep "
+            f"{dt * 1e3:g} ms): a CSV rate must be {fs:g} Hz divided by a whole number, "
+            f"got {job.csv_rate_hz:g} Hz"
+        )
     sensors = sensor_model(job.sensors, job.sensor_seed)
+    check_applicable(job.faults, controller, plant.ports.damper_actuator >= 0, nsteps * dt)
     sim = Simulation(plant, floor, controller, damper, friction, faults=job.faults, sensors=sensors)
 
     channels = [c for c in plant.channels if c.name != "base_z"]

@@ -13,11 +13,11 @@ from dataclasses import asdict, dataclass, replace
 from . import laws
 from .damper import MRDamper
 from .defaults import HOOK_ZETA, OCCUPANT, SWEEP_AMPLITUDE_G, TEST_STAND_CURRENT_A
-from .errors import ParameterError
+from .errors import ParameterError, SimulationError
 from .faults import Fault, check_faults
 from .laws import VIBRATION, Law
 from .models import Plant, SdofSeat
-from .modes import modal_analysis
+from .modes import ROLLERS, modal_analysis, mujoco_warnings
 from .occupants import get_occupant
 from .progress import Progress
 from .sensors import sensor_model
@@ -194,10 +194,20 @@ def build_damper(job: SweepJob, plant: Plant) -> tuple[MRDamper, float]:
 
 
 def run_sweep_job(
-    job: SweepJob, settings: SweepSettings = SweepSettings(), progress: bool = False
+    job: SweepJob,
+    settings: SweepSettings = SweepSettings(),
+    progress: bool = False,
+    plant: Plant | None = None,
+    workers: int | None = None,
 ) -> SweepResult:
-    """Run a sweep job and return its result (configuration included)."""
-    plant = build_plant(job)
+    """Run a sweep job and return its result (configuration included).
+
+    ``plant``: the job's seat already built (``build_plant(job)``; a study's worker
+    reuses its seats, a run never changes its plant); ``workers``: threads over the
+    frequencies (None: :func:`seatmj.sweep.run_sweep`'s default).  Everything else,
+    the law, the damper, the faults and the sensors, comes from the job.
+    """
+    plant = build_plant(job) if plant is None else plant
     controller = job_controller(job, plant)
     damper, friction = build_damper(job, plant)
     config = asdict(job)
@@ -206,6 +216,14 @@ def run_sweep_job(
             k: v for k, v in config["seat_params"].items() if k != "provenance"
         }
     config["control"] = job.control_name
+    # one value per quantity: the options the law does not take are null, the step is
+    # the one used, and the frequencies are the result's ``frequency_hz``
+    if job.control_name != "constant":
+        config["current_a"] = None
+    if job.control_name not in ("skyhook", "groundhook"):
+        config["hook_zeta"] = None
+    config["timestep_s"] = float(plant.model.opt.timestep)
+    del config["frequencies_hz"]
     config["supported_mass_kg"] = plant.supported_mass_kg
     config["controller"] = {"name": controller.name, "params": list(controller.params())}
     if job.control_params:
@@ -223,6 +241,7 @@ def run_sweep_job(
         damper,
         friction,
         settings=settings,
+        workers=workers,
         config=config,
         progress=Progress(f"sweep {job.seat}", enabled=progress),
         faults=job.faults,
@@ -230,10 +249,32 @@ def run_sweep_job(
     )
 
 
-def run_modes(job: SweepJob, fmax_hz: float = 60.0, damper_n_s_per_m: float = 0.0):
+def run_modes(
+    job: SweepJob,
+    fmax_hz: float = 60.0,
+    damper_n_s_per_m: float = 0.0,
+    rollers: str = "rolling",
+):
     """Modes of the job's seat about its static equilibrium, lowest first
-    (``damper_n_s_per_m``: a linear damping on the damper's dof, see ``modes``)."""
-    return modal_analysis(build_plant(job), fmax_hz=fmax_hz, damper_n_s_per_m=damper_n_s_per_m)
+    (``damper_n_s_per_m``: a linear damping on the damper's dof; ``rollers``:
+    ``"rolling"`` or ``"stuck"``; see ``seatmj.modes``).
+
+    Raises :class:`~seatmj.errors.SimulationError` when MuJoCo warns while the seat
+    settles to its equilibrium (as sweeps and crashes refuse a run it warned about),
+    or when the linearization is unstable."""
+    if rollers not in ROLLERS:
+        raise ParameterError(f"unknown rollers {rollers!r}; choose one of {', '.join(ROLLERS)}")
+    with mujoco_warnings() as warned:
+        plant = build_plant(job)
+    if warned:
+        # the warning's text went to the handler before (the CLI appends it to the line)
+        raise SimulationError(
+            f"MuJoCo warned while the {job.seat} seat settled to its static equilibrium: "
+            "the equilibrium is not trustworthy, no modes"
+        )
+    return modal_analysis(
+        plant, fmax_hz=fmax_hz, damper_n_s_per_m=damper_n_s_per_m, rollers=rollers
+    )
 
 
 def sweep_summary(result: SweepResult) -> str:

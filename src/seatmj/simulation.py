@@ -29,8 +29,8 @@ from .callback import installed
 from .damper import MRDamper
 from .errors import ParameterError, SimulationError
 from .excitation import NoExcitation
+from .faults import check_applicable, fault_report
 from .faults import encode as fault_encode
-from .faults import fault_report
 from .laws import Controller, FieldOff
 from .models import Plant
 from .sensors import IDEAL
@@ -189,6 +189,7 @@ class Simulation:
             plant.block_extra,
         )
         self.faults = tuple(faults)
+        check_applicable(self.faults, self.controller, plant.ports.damper_actuator >= 0)
         self.sensors = sensors if sensors is not None else IDEAL
         fault_encode(self.model, self.block, self.controller, self.faults, self.sensors)
         if not fast and (self.faults or self.sensors.realistic):
@@ -311,9 +312,9 @@ class Simulation:
         for i, w in enumerate(d.warning):
             if w.number > 0:
                 name = mujoco.mjtWarning(i).name
-                raise SimulationError(
-                    f"MuJoCo warning {name} at t = {self.time:.4f} s "
-                    f"({self.plant.name} seat): the simulation is not trustworthy"
+                raise SimulationError(  # MuJoCo's own text, with its time, follows in the CLI
+                    f"MuJoCo warning {name} in the {self.plant.name} seat's batch ending at "
+                    f"t = {self.time:.4f} s: the simulation is not trustworthy"
                 )
         if not (np.all(np.isfinite(states)) and np.all(np.isfinite(log[:, :3]))):
             raise SimulationError(

@@ -246,11 +246,11 @@ class SweepResult:
         sat = [p for p in self.points if p.saturated]
         if not sat:
             return []
-        lo = min(p.saturation for p in sat)
-        hi = max(p.saturation for p in sat)
+        lo, hi = (f"{100 * f(p.saturation for p in sat):.0f}" for f in (min, max))
+        share = f"{lo} %" if lo == hi else f"{lo}-{hi} %"
         return [
             f"damper saturated at {len(sat)} of {len(self.points)} points "
-            f"({100 * lo:.0f}-{100 * hi:.0f} % of each window at its maximum current "
+            f"({share} of each window at its maximum current "
             "while the law asked for more): the law's force is clipped, a physical limit"
         ]
 

@@ -7,7 +7,6 @@ the floor frame every body starts at rest and the pulse is the only input.
 
 from __future__ import annotations
 
-import csv
 import math
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -16,6 +15,7 @@ import numpy as np
 
 from ..criteria import PULSE_CFC, cfc_filter
 from ..errors import ParameterError
+from ..io import read_table_csv
 from ..excitation import (
     HalfSinePulse,
     TabulatedPulse,
@@ -49,6 +49,49 @@ PULSES = {
         FAR_TEST1_DELTA_V_M_S / FAR_TEST1_PEAK_TIME_S / G * _FAR_AXIS,
     ),
 }
+
+MAX_SINK_RATE_M_S = 20.0
+"""Largest pulse velocity change a drop runs [m/s]: an estimate of where the models stop
+being a seat's, not a measured limit. The severe design pulse is 12.8 m/s (42 ft/s, the
+95th-percentile survivable vertical impact of the crashworthiness specifications,
+docs/physics.md 6); 20 m/s (66 ft/s) leaves 1.5x margin. Beyond it the occupant models
+(Table 1.1, fitted to survivable loads) and the end stop are far outside their range
+(the MREA seat diverged at 1e6 m/s)."""
+MAX_PEAK_G = 100.0
+"""Largest pulse peak floor deceleration a drop runs [g]: about twice the severe
+pulse's 51 g (docs/physics.md 6); an estimate of the models' range, as MAX_SINK_RATE_M_S."""
+MIN_STROKE_M = 0.01
+"""Smallest available stroke a drop runs [m]: below about a centimetre the seat is on its
+end stop from the first millisecond and the stroke results are the end stop's (an
+estimate: the end stop's buffer, Eq. 1.15, deflects ~9 mm under a 20 g 80 kg seat)."""
+MAX_STROKE_M = 0.5
+"""Largest available stroke a drop runs [m]: a crew seat cannot stroke further than its
+pan sits above the floor, about 0.4-0.5 m for a helicopter crew seat (an estimate; the
+SH-60 seat's published stroke is 0.292 m, seatmj.hardware)."""
+
+
+def check_plausible(sink_rate_m_s: float, peak_m_s2: float, where: str = "the pulse") -> None:
+    """Refuse a pulse outside the models' range (``MAX_SINK_RATE_M_S``, ``MAX_PEAK_G``),
+    with one line in the user's units (m/s, g). Every seat runs the same check."""
+    if sink_rate_m_s > MAX_SINK_RATE_M_S:
+        raise ParameterError(
+            f"{where} has a velocity change of {sink_rate_m_s:.4g} m/s; seatmj's seat and "
+            f"occupant models cover at most {MAX_SINK_RATE_M_S:g} m/s"
+        )
+    if peak_m_s2 > MAX_PEAK_G * G:
+        raise ParameterError(
+            f"{where} peaks at {peak_m_s2 / G:.4g} g; seatmj's seat and occupant models "
+            f"cover at most {MAX_PEAK_G:g} g"
+        )
+
+
+def check_stroke(stroke_m: float) -> None:
+    """Refuse an available stroke outside ``MIN_STROKE_M``..``MAX_STROKE_M`` (every seat)."""
+    if not MIN_STROKE_M <= stroke_m <= MAX_STROKE_M:
+        raise ParameterError(
+            f"available stroke must be {MIN_STROKE_M:g}-{MAX_STROKE_M:g} m, got {stroke_m:g} m"
+        )
+
 
 SHAPES = ("triangle", "half-sine", "trapezoid")
 """Shapes of a user pulse given by its sink rate and peak."""
@@ -95,27 +138,13 @@ def pulse_from_csv(path: Path, dt: float, cfc: float | None = PULSE_CFC) -> Tabu
     A measured pulse carries noise: unless ``cfc`` is None the samples are filtered
     with the SAE J211 channel-frequency-class filter (default CFC 60, -3 dB at
     100 Hz; :func:`seatmj.criteria.cfc_filter`), which needs uniformly spaced times
-    (to 0.1 % of the step) and at least 10 samples per 1.667 CFC period.  The
-    filtered samples are then resampled linearly onto the run's step ``dt`` [s].
+    (to 0.1 % of the step) and a sampling rate of at least
+    :func:`seatmj.criteria.cfc_min_sample_rate_hz` (604 Hz for CFC 60: a 1 kHz
+    record is fine).  The filtered samples are then resampled linearly onto the
+    run's step ``dt`` [s].
     """
     path = Path(path)
-    if not path.is_file():
-        raise ParameterError(f"pulse file not found: {path}")
-    try:
-        with path.open(newline="", encoding="utf-8-sig") as fh:
-            rows = list(csv.reader(fh))
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ParameterError(f"cannot read pulse file {path}: {exc}") from None
-    if not rows or [c.strip() for c in rows[0]] != ["time_s", "accel_g"]:
-        raise ParameterError(f"pulse file {path} must start with the header 'time_s,accel_g'")
-    try:
-        data = np.array([[float(a), float(b)] for a, b in (r for r in rows[1:] if r)])
-    except ValueError:
-        raise ParameterError(f"pulse file {path} has a row that is not two numbers") from None
-    if data.ndim != 2 or data.shape[0] < 2:
-        raise ParameterError(f"pulse file {path} needs at least two data rows")
-    if not np.all(np.isfinite(data)):
-        raise ParameterError(f"pulse file {path} has non-finite values")
+    data = read_table_csv(path, ("time_s", "accel_g"), "pulse file", min_rows=2)
     time_s, accel = data[:, 0], data[:, 1] * G
     if np.any(np.diff(time_s) <= 0):
         raise ParameterError(f"pulse file {path}: times must increase strictly")
@@ -144,6 +173,7 @@ def make_pulse(job: CrashJob, dt: float):
         }
     if job.pulse_file is not None:
         pulse = pulse_from_csv(Path(job.pulse_file), dt, job.pulse_cfc)
+        check_plausible(pulse.sink_rate, pulse.peak, f"pulse file {job.pulse_file}")
         return pulse, {"file": str(job.pulse_file), "cfc": job.pulse_cfc}
     desc = {"sink_rate_m_s": job.sink_rate, "peak_g": job.peak_g, "shape": job.shape or "triangle"}
     return shaped_pulse(job.shape or "triangle", job.sink_rate, job.peak_g * G, dt), desc

@@ -15,7 +15,7 @@ from ..damper import MREA, MRDamper
 from ..defaults import CRASH_LAG_MS, OCCUPANT
 from ..errors import ParameterError, SeatmjError
 from ..excitation import TriangularPulse
-from ..faults import check_faults
+from ..faults import check_applicable, check_faults, fault_report
 from ..laws import CRASH, VIBRATION, Cla, Controller, FieldOff, names
 from ..models import Plant
 from ..occupants import CUSHION_N_PER_M, CUSHION_N_S_PER_M, get_occupant
@@ -24,7 +24,15 @@ from ..sensors import sensor_model
 from ..simulation import Simulation, Trace, check_floor_motion
 from ..units import N_S_PER_MM, G
 from .laws import build_crash_controller
-from .pulses import MAX_PULSE_S, check_pulse_name, check_shape, crash_pulse, make_pulse
+from .pulses import (
+    MAX_PULSE_S,
+    check_plausible,
+    check_pulse_name,
+    check_shape,
+    check_stroke,
+    crash_pulse,
+    make_pulse,
+)
 from .seats import AVAILABLE_STROKE_M, MreaSeat, check_occupant_model, sh60_crash_plant
 from .summary import CrashResult, crash_series, summarize
 
@@ -43,7 +51,9 @@ def run_crash(
     """Drop ``plant`` through ``pulse``: step until the pulse is over and the stroke has stopped.
 
     ``faults`` (seatmj.faults) and ``sensors`` (seatmj.sensors) act in the run; the
-    summary lists every fault and fallback with its time.
+    summary lists every fault and fallback with its time and safe state, and the
+    configuration names the law's safe state (``config["safe_state"]``:
+    :meth:`seatmj.laws.Law.safe_state`).
     """
     sim = Simulation(plant, pulse, controller, damper, faults=faults, sensors=sensors)
     m = plant.model
@@ -63,11 +73,14 @@ def run_crash(
         if t > end + max_extra_s:
             break
     wall = time.perf_counter() - t_wall
+    # a fault after the drop has ended acted on nothing: the drop's end is known only now
+    check_applicable(sim.faults, controller, plant.ports.damper_actuator >= 0, sim.time)
     trace = _concat(traces)
     # the velocity change the kernel applied (a0 held over each step) against the pulse's
     check_floor_motion(float(np.sum(trace.floor_accel)) * dt, pulse.sink_rate, "delta-v, m/s")
     series = crash_series(plant, trace)
-    summary = summarize(plant, series, controller, pulse, trace).with_faults(sim.fault_report())
+    report = fault_report(sim.model, sim.block, sim.faults, controller)
+    summary = summarize(plant, series, controller, pulse, trace).with_faults(report)
     stats = {
         "steps": sim.steps,
         "wall_s": sim.wall_s,
@@ -77,7 +90,7 @@ def run_crash(
         "simulated_s": sim.time - t_start,
     }
     return CrashResult(
-        config=dict(config or {}),
+        config={**(config or {}), "safe_state": controller.safe_state().to_dict()},
         series=series,
         summary=summary,
         stats=stats,
@@ -101,7 +114,7 @@ def crash_config(seat: MreaSeat, controller: Controller, damper: MREA, pulse_des
         "seat": "mrea",
         "occupant": seat.occupant,
         "occupant_model": seat.occupant_model,
-        "available_stroke_m": seat.stroke_m,
+        "stroke_m": seat.stroke_m,  # the end stop's position (summary: from the rest)
         "control": controller.name,
         "controller_params": list(controller.params()),
         "damper": {
@@ -242,6 +255,8 @@ class CrashJob:
             raise ParameterError(f"sink rate must be positive, got {self.sink_rate} m/s")
         if self.peak_g is not None and not self.peak_g > 0:
             raise ParameterError(f"pulse peak must be positive, got {self.peak_g} g")
+        if self.sink_rate is not None and self.peak_g is not None:
+            check_plausible(self.sink_rate, self.peak_g * G)
         if self.shape is not None:
             check_shape(self.shape)
             if self.sink_rate is None:
@@ -250,8 +265,7 @@ class CrashJob:
             raise ParameterError(f"pulse CFC must be positive, got {self.pulse_cfc}")
         if not self.tau_ms >= 0:
             raise ParameterError(f"lag tau must be >= 0 ms, got {self.tau_ms}")
-        if not self.stroke_m > 0:
-            raise ParameterError(f"available stroke must be positive, got {self.stroke_m} m")
+        check_stroke(self.stroke_m)
         if laws.is_custom_spec(self.control) and self.seat != "unmodified":
             family = laws.CRASH if self.seat == "mrea" else laws.VIBRATION
             laws.custom(self.control, family=family, params=self.control_params)
@@ -355,7 +369,7 @@ def run_crash_job(job: CrashJob, plants: dict | None = None) -> CrashResult:
             "seat": job.seat,
             "occupant": job.occupant,
             "occupant_model": job.model,
-            "available_stroke_m": job.stroke_m,
+            "stroke_m": job.stroke_m,  # the end stop's position (summary: from the rest)
             "control": controller.name,
             "pulse": desc,
             "timestep_s": plant.model.opt.timestep,

@@ -11,7 +11,7 @@ from .. import kernel
 from ..biodynamic import interface_force_n
 from ..criteria import dri, far_lumbar_pass
 from ..laws import ALPHA_VLEA, Controller
-from ..models import Plant
+from ..models import Channel, Plant
 from ..simulation import Trace
 from ..units import G
 from .seats import HANDOVER_TOLERANCE_M
@@ -51,7 +51,9 @@ class CrashSummary:
             the interface carries compression only).
         peak_damper_force_n: peak |damper force| [N].
         peak_tracking_error, rms_tracking_error: the damper's tracking error of the
-            law's load while stroking, fractions of the peak desired load [-].
+            law's load while stroking, fractions of the peak desired load [-]; for
+            every law that asks for a load (``Law.asks_for_load``: a crash law whose
+            output is a load, built-in or a user's), None for the others.
         handover_time_s, handover_floor_accel_g, handover_speed_m_s: retrofit: when
             the spring caps bottom [s], the floor's acceleration then [g], and the
             caps' speed as they arrive [m/s].
@@ -159,13 +161,20 @@ def injury_risk(load_factor_g: float) -> float:
     return float(np.clip(0.20 * (load_factor_g - 10.0) / (ALPHA_VLEA - 10.0), 0.0, 1.0))
 
 
+def seat_channel(plant: Plant) -> Channel:
+    """The channel the crash series' ``seat_accel_m_s2`` is read from: the seat pan's
+    vertical accelerometer, the plant's first channel (the MREA seat's ``seat_z``, the
+    SH-60 seats' ``rear_pan_z``)."""
+    return plant.channels[0]
+
+
 def crash_series(plant: Plant, trace: Trace) -> dict[str, np.ndarray]:
     """The crash CSV's columns from a trace (SI; accelerations absolute)."""
     if plant.name in ("unmodified", "retrofit"):
         return _sh60_series(plant, trace)
     p = plant.ports
     a0 = trace.column("floor_accel")
-    seat_acc = trace.sensordata[:, plant.channel_index(plant.channels[0])] + a0
+    seat_acc = trace.sensordata[:, plant.channel_index(seat_channel(plant))] + a0
     stroke = p.stroke_sign * trace.qpos[:, p.piston_qpos]
     rate = p.stroke_sign * trace.qvel[:, p.piston_dof]
     damper = trace.column("damper_force")
@@ -183,8 +192,16 @@ def crash_series(plant: Plant, trace: Trace) -> dict[str, np.ndarray]:
         "desired_force_n": np.abs(desired),
         "yield_force_n": trace.column("current"),
         "stop_force_n": stop,
-        "lumbar_load_n": trace.column("lumbar_load"),
+        **_lumbar_series(plant, trace),
     }
+
+
+def _lumbar_series(plant: Plant, trace: Trace) -> dict[str, np.ndarray]:
+    """``lumbar_load_n`` for a biodynamic occupant; none for a lumped one (its lumbar load
+    is not modelled: a column of zeros would read as a load of 0 N)."""
+    if plant.block_extra.get(kernel.BIO, 0.0) > 0:
+        return {"lumbar_load_n": trace.column("lumbar_load")}
+    return {}
 
 
 def _sh60_series(plant: Plant, trace: Trace) -> dict[str, np.ndarray]:
@@ -201,13 +218,13 @@ def _sh60_series(plant: Plant, trace: Trace) -> dict[str, np.ndarray]:
         "time_s": trace.time,
         "floor_accel_m_s2": a0,
         "floor_vel_m_s": trace.column("floor_vel"),
-        "seat_accel_m_s2": trace.sensordata[:, m.sensor("rear_pan_acc").adr[0] + 2] + a0,
+        "seat_accel_m_s2": trace.sensordata[:, plant.channel_index(seat_channel(plant))] + a0,
         "stroke_m": stroke,
         "stroke_rate_m_s": rate,
         "damper_force_n": flea_force,  # the FLEA carries the stroking load
         "desired_force_n": np.full_like(a0, m.dof_frictionloss[flea.dofadr[0]]),
         "stop_force_n": trace.column("stop_force"),
-        "lumbar_load_n": trace.column("lumbar_load"),
+        **_lumbar_series(plant, trace),
         "mr_damper_force_n": -trace.column("damper_force"),
     }
     if plant.name == "retrofit":
@@ -309,8 +326,9 @@ def summarize(
             summary["handover_floor_accel_g"] = float(s["floor_accel_m_s2"][hit[0]] / G)
             # the caps' speed towards the column tops as they arrive (the step before)
             summary["handover_speed_m_s"] = float(s["spring_cap_rate_m_s"][max(hit[0] - 1, 0)])
-    if controller.name in ("vlea", "vpea", "cla", "stroke-target"):
-        window = s["stroke_rate_m_s"] > 0.05  # stroking
+    if controller.asks_for_load:  # a crash law whose output is a load (laws.base)
+        # stroking, and the law asking (in a sensor fallback it asks nothing: NaN)
+        window = (s["stroke_rate_m_s"] > 0.05) & np.isfinite(s["desired_force_n"])
         want = s["desired_force_n"][window]
         got = s["damper_force_n"][window]
         if want.size and np.max(want) > 0:

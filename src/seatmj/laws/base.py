@@ -26,6 +26,17 @@ magnitude [N], which the kernel signs to resist the piston; or the coil current
 [A] / the MREA's yield [N] directly (``output = "current"``).  The damper's
 lag, its inversion and its semi-active limits are applied afterwards by the
 kernel, for every law alike.
+
+Two facts follow from what a law declares, and every consumer reads them from
+the law, never from a list of names:
+
+* :attr:`Law.asks_for_load`: a crash law whose output is a load (``force``) asks
+  the MREA for a load, so the damper's tracking of it is measured (crash.json's
+  tracking error);
+* :meth:`Law.safe_state`: what the law falls back to when an input it reads
+  fails (:mod:`seatmj.faults`): field off for a vibration law; a constant,
+  sensor-free yield for a crash law -- its own if it declares one, else
+  ``seatmj.laws.load_limiting.CONSTANT_YIELD_N`` (5.9 kN).
 """
 
 from __future__ import annotations
@@ -45,6 +56,12 @@ from ..kernel.block import LAW_MAX_PARAMS, SENSOR_NAMES, Slot
 VIBRATION, CRASH = "vibration", "crash"
 FAMILIES = (VIBRATION, CRASH)
 FORCE, CURRENT = "force", "current"
+FIELD_OFF, CONSTANT_YIELD = "field off", "constant yield"
+"""The two kinds of safe state (:class:`SafeState`)."""
+DEFAULT_SAFE_YIELD_SOURCE = (
+    "seatmj's default for a crash law that declares no safe yield: the Chapter 2 "
+    "constant-yield case, seatmj.laws.load_limiting.CONSTANT_YIELD_N"
+)
 
 LAW_ARGS = ("t", "stroke", "rate", "rel_vel", "abs_vel", "floor_vel", "floor_accel", "p")
 LAW_SIGNATURE = types.float64(*(types.float64,) * 7, types.CPointer(types.float64))
@@ -87,6 +104,36 @@ REGISTRY: dict[str, type[Law]] = {}
 
 
 @dataclass(frozen=True)
+class SafeState:
+    """What a law falls back to while an input it reads is faulty (:mod:`seatmj.faults`).
+
+    Attributes:
+        kind: ``field off`` (0 A: the MR damper's passive state) or ``constant yield``
+            (the MREA's yield held at ``yield_n``, which needs no sensor: it resists
+            whatever the velocity is).
+        yield_n: the constant yield [N]; 0 for field off.
+        source: where the number comes from (written to crash.json).
+    """
+
+    kind: str
+    yield_n: float
+    source: str
+
+    def to_dict(self) -> dict:
+        """crash.json's names: ``safe_state``, ``safe_yield_n`` (None for field off),
+        ``safe_yield_source``."""
+        return {
+            "safe_state": self.kind,
+            "safe_yield_n": None if self.kind == FIELD_OFF else self.yield_n,
+            "safe_yield_source": self.source,
+        }
+
+
+FIELD_OFF_STATE = SafeState(FIELD_OFF, 0.0, "field off, 0 A: the MR damper's passive state")
+"""The safe state of every vibration law."""
+
+
+@dataclass(frozen=True)
 class ControlInputs:
     """What a control law may measure at one instant (SI units).
 
@@ -122,6 +169,8 @@ class Law(ABC):
         step: the compiled law (:func:`compiled_law`).
         observer: a compiled observer called after every step, or None.
         summary: one line for the CLI's help.
+        powered: whether it ever drives the coil (False for field off and the
+            unpowered MREA: a power loss cannot act on them).
     """
 
     name: ClassVar[str]
@@ -131,6 +180,7 @@ class Law(ABC):
     step: ClassVar = None
     observer: ClassVar = None
     summary: ClassVar[str] = ""
+    powered: ClassVar[bool] = True
 
     def __init_subclass__(cls, register: bool = True, **kw) -> None:
         super().__init_subclass__(**kw)
@@ -186,6 +236,32 @@ class Law(ABC):
     @property
     def crash(self) -> bool:
         return self.family == CRASH
+
+    @property
+    def asks_for_load(self) -> bool:
+        """The law asks the MREA for a stroking load: a crash law whose output is a
+        load (``output == "force"``), built-in or a user's.  Its damper's tracking of
+        that load is measured (crash.json's ``peak_tracking_error``,
+        ``rms_tracking_error``) whenever it asked for a load while stroking (the
+        passive law asks for 0 N: none to track); a law that sets the yield directly
+        (``current``) or a vibration law asks for none."""
+        return self.crash and self.output == FORCE
+
+    def safe_state(self) -> SafeState:
+        """The law's safe state on a sensor fault (:mod:`seatmj.faults`).
+
+        A vibration law: field off (0 A).  A crash law that declares none (does not
+        override this): a constant yield of ``CONSTANT_YIELD_N`` (5.9 kN, the
+        Chapter 2 constant-yield case; below the 14.5 g VLEA load of every occupant
+        preset, so the fallback never loads the occupant beyond the load limiter).
+        """
+        if not self.crash:
+            return FIELD_OFF_STATE
+        # the number lives beside its source, in the crash family's module (which
+        # imports this one: read when asked)
+        from .load_limiting import CONSTANT_YIELD_N
+
+        return SafeState(CONSTANT_YIELD, CONSTANT_YIELD_N, DEFAULT_SAFE_YIELD_SOURCE)
 
     # --- the plain-Python view (tests, the reference callback) ----------------
 

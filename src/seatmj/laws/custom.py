@@ -16,6 +16,11 @@ stroking); ``rate`` its rate [m/s]; ``floor_accel`` [m/s^2] and ``floor_vel``
 through the same lag, damper inversion and semi-active limits as a built-in
 law's.  See docs/custom_law.md.
 
+Safe state (an input it reads faulty, :mod:`seatmj.faults`): a vibration law's is
+field off; a crash law's is a constant yield, the one its function declares as
+its attribute ``safe_yield_n`` [N] (``load.safe_yield_n = 8000.0`` after the
+``def``), else seatmj's default for a crash law (:meth:`seatmj.laws.Law.safe_state`).
+
 From the command line: ``--control path/to/file.py:function`` with
 ``--control-param NAME=VALUE`` (repeatable, order kept); in Python
 :func:`custom`.
@@ -38,7 +43,16 @@ from numba.core.dispatcher import Dispatcher
 
 from ..errors import ParameterError
 from ..kernel.block import LAW_MAX_PARAMS
-from .base import CRASH, FAMILIES, LAW_SIGNATURE, VIBRATION, ControlInputs, Law
+from .base import (
+    CONSTANT_YIELD,
+    CRASH,
+    FAMILIES,
+    LAW_SIGNATURE,
+    VIBRATION,
+    ControlInputs,
+    Law,
+    SafeState,
+)
 
 ARGUMENTS = {
     VIBRATION: ("t", "rel_vel", "abs_vel", "stroke", "p"),
@@ -49,6 +63,9 @@ _INPUTS = {
     VIBRATION: ("stroke", "stroke_rate", "abs_vel"),
     CRASH: ("stroke", "stroke_rate", "floor_vel", "floor_accel"),
 }
+
+SAFE_YIELD_ATTRIBUTE = "safe_yield_n"
+"""The attribute of a user's crash-law function that declares its safe yield [N]."""
 
 _COMPILED: dict = {}
 _LOCK = threading.Lock()
@@ -95,11 +112,30 @@ def _load_function(path: Path, function: str):
     fn = getattr(module, function, None)
     if fn is None:
         raise ParameterError(f"control law file {path} has no function {function!r}")
+    declared = getattr(fn, SAFE_YIELD_ATTRIBUTE, None)
     if isinstance(fn, Dispatcher):
         fn = fn.py_func
+        declared = getattr(fn, SAFE_YIELD_ATTRIBUTE, declared)
     if not inspect.isfunction(fn):
         raise ParameterError(f"{path}:{function} is not a function")
-    return fn
+    return fn, declared
+
+
+def _check_safe_yield(value, family: str, where: str) -> float | None:
+    """A declared safe yield [N]: a finite number >= 0, of a crash law (None: none)."""
+    if value is None:
+        return None
+    if family != CRASH:
+        raise ParameterError(
+            f"{where}: {SAFE_YIELD_ATTRIBUTE} applies to a crash law (a vibration law's "
+            "safe state is field off)"
+        )
+    ok = isinstance(value, (int, float)) and not isinstance(value, bool)
+    if not (ok and math.isfinite(value) and value >= 0):
+        raise ParameterError(
+            f"{where}: {SAFE_YIELD_ATTRIBUTE} must be a finite yield >= 0 N, got {value!r}"
+        )
+    return float(value)
 
 
 def _check_arguments(fn, family: str, where: str) -> None:
@@ -210,6 +246,14 @@ class CustomLaw(Law):
     def params(self) -> tuple[float, ...]:
         return self.param_values
 
+    def safe_state(self) -> SafeState:
+        """A crash law's declared ``safe_yield_n`` (its function's attribute), else the
+        default of :meth:`Law.safe_state`; a vibration law's: field off."""
+        declared = self._compiled()[3]
+        if declared is None:
+            return super().safe_state()
+        return SafeState(CONSTANT_YIELD, declared, f"declared by {self.name} (safe_yield_n)")
+
     def describe(self) -> dict:
         """What the JSON records: the law, its family and its named parameters."""
         return {
@@ -230,9 +274,11 @@ class CustomLaw(Law):
         with _LOCK:
             if key not in _COMPILED:
                 where = f"control law {self.name}"
-                fn = _load_function(path, self.function)
+                fn, declared = _load_function(path, self.function)
                 _check_arguments(fn, self.family, where)
-                _COMPILED[key] = (fn, *_compile(fn, self.family, len(self.param_values), where))
+                safe = _check_safe_yield(declared, self.family, where)
+                compiled = _compile(fn, self.family, len(self.param_values), where)
+                _COMPILED[key] = (fn, *compiled, safe)
             return _COMPILED[key]
 
     def step_address(self) -> int:

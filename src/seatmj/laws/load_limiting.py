@@ -17,7 +17,7 @@ import numpy as np
 
 from ..errors import ParameterError
 from ..units import G
-from .base import CRASH, CURRENT, Law, compiled_law, positive
+from .base import CONSTANT_YIELD, CRASH, CURRENT, Law, SafeState, compiled_law, positive
 
 ALPHA_VLEA = 14.5
 """VLEA load factor [g] (Eq. 3.1; 20 % spinal-injury risk, docs/physics.md 7)."""
@@ -60,6 +60,12 @@ class Passive(CrashLaw):
     name: ClassVar[str] = "passive"
     step: ClassVar = passive
     summary: ClassVar[str] = "unpowered MREA, viscous floor Cp v only"
+    powered: ClassVar[bool] = False
+
+    def safe_state(self) -> SafeState:
+        return SafeState(
+            CONSTANT_YIELD, 0.0, "the passive law's own: no yield (it reads no sensor)"
+        )
 
 
 @compiled_law
@@ -83,6 +89,9 @@ class ConstantYield(CrashLaw):
 
     def params(self) -> tuple[float, ...]:
         return (self.yield_n,)
+
+    def safe_state(self) -> SafeState:
+        return SafeState(CONSTANT_YIELD, self.yield_n, "the law's own yield (it reads no sensor)")
 
 
 @dataclass(frozen=True)
@@ -110,6 +119,9 @@ class Vlea(CrashLaw):
 
     def params(self) -> tuple[float, ...]:
         return (self.load_n,)
+
+    def safe_state(self) -> SafeState:
+        return SafeState(CONSTANT_YIELD, self.load_n, "the VLEA load limit F_L (Eq. 3.1)")
 
 
 VPEA_NOTCH_START_M = 0.03
@@ -167,6 +179,12 @@ class Vpea(CrashLaw):
     def params(self) -> tuple[float, ...]:
         return (self.start_n, self.notch_n, self.end_n, self.notch_start_m, self.notch_end_m)
 
+    def safe_state(self) -> SafeState:
+        lowest = min(self.start_n, self.notch_n, self.end_n)
+        return SafeState(
+            CONSTANT_YIELD, lowest, "the VPEA's lowest load (its notch load by default)"
+        )
+
 
 CLA_MIN_SPEED_M_PER_S = 1.0
 """Default CLA minimum velocity [m/s]: the force starts at Z M v_min^2 (seatmj default)."""
@@ -214,3 +232,6 @@ class Cla(CrashLaw):
 
     def params(self) -> tuple[float, ...]:
         return (self.gain, self.cap_n, self.min_speed)
+
+    def safe_state(self) -> SafeState:
+        return SafeState(CONSTANT_YIELD, self.cap_n, "the CLA cap (Eqs. 3.6-3.8)")

@@ -29,7 +29,14 @@ from numba import njit
 from ..errors import ParameterError
 from ..occupants import CUSHION_N_PER_M, CUSHION_N_S_PER_M, SEAT_STROKING_MASS_KG
 from ..units import G
-from .base import JIT_OPTIONS, compiled_law, compiled_observer, positive
+from .base import (
+    CONSTANT_YIELD,
+    JIT_OPTIONS,
+    SafeState,
+    compiled_law,
+    compiled_observer,
+    positive,
+)
 from .load_limiting import ALPHA_VLEA, CrashLaw
 
 STROKE_TARGET_FRACTION = 0.98
@@ -322,6 +329,13 @@ class StrokeTarget(CrashLaw):
     @property
     def cap(self) -> float:
         return self.cap_n if self.cap_n is not None else ALPHA_VLEA * G * self.mass_kg
+
+    def safe_state(self) -> SafeState:
+        if self.cap_n is None:
+            return SafeState(
+                CONSTANT_YIELD, self.cap, "the stroke-target cap (the VLEA load, ALPHA_VLEA M g)"
+            )
+        return SafeState(CONSTANT_YIELD, self.cap, "the stroke-target cap given (cap_n)")
 
     def params(self) -> tuple[float, ...]:
         seat = self.seat_mass_kg if self.seat_mass_kg is not None else self.mass_kg

@@ -44,6 +44,7 @@ class FieldOff(VibrationLaw):
     output: ClassVar[str] = CURRENT
     step: ClassVar = field_off
     summary: ClassVar[str] = "no field, I = 0 A"
+    powered: ClassVar[bool] = False
 
 
 @compiled_law
