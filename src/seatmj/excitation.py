@@ -16,8 +16,8 @@ from numba import carray, njit
 
 from .errors import ParameterError
 from .io import read_table_csv
-from .kernel.intrinsics import as_f64_ptr
 from .kernel.block import FIELDS, LAYOUT_KEY, Slot, register_layout_reader
+from .kernel.intrinsics import as_f64_ptr
 from .published import ROTOR_1P_HZ, ROTOR_4P_HZ, ROTOR_8P_HZ
 from .units import G
 

@@ -138,7 +138,9 @@ def read_table_csv(
         if not np.all(np.isfinite(data[i])):
             raise ParameterError(f"{what} {path}, line {line}: non-finite value")
     if data.shape[0] < min_rows:
-        raise ParameterError(f"{what} {path} needs at least {min_rows} data rows, got {data.shape[0]}")
+        raise ParameterError(
+            f"{what} {path} needs at least {min_rows} data rows, got {data.shape[0]}"
+        )
     return data
 
 

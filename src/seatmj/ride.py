@@ -37,13 +37,13 @@ from .defaults import (
 from .errors import ParameterError
 from .excitation import CockpitSpectrum, cockpit_preset
 from .faults import Fault, check_applicable
-from .sweep import MAX_SWEEP_BYTES
 from .models import Plant
 from .progress import Progress
 from .runners import SweepJob, build_damper, build_plant, job_controller
 from .sensors import sensor_model
 from .sh60 import SeatParameters
 from .simulation import Simulation
+from .sweep import MAX_SWEEP_BYTES
 
 FLOOR_CHANNEL = "floor_z"
 """Name of the floor's vertical acceleration in a ride's outputs."""

@@ -15,7 +15,6 @@ import numpy as np
 
 from ..criteria import PULSE_CFC, cfc_filter
 from ..errors import ParameterError
-from ..io import read_table_csv
 from ..excitation import (
     HalfSinePulse,
     TabulatedPulse,
@@ -23,6 +22,7 @@ from ..excitation import (
     TriangularPulse,
     triangular_pulse_acceleration,
 )
+from ..io import read_table_csv
 from ..units import FT_PER_S, G
 
 if TYPE_CHECKING:

@@ -181,4 +181,3 @@ def _build_cfunc() -> None:
 
     pointer_type = ctypes.CFUNCTYPE(None, ctypes.c_void_p, ctypes.c_void_p)
     _CFUNC = ctypes.cast(_mjcb_control.address, pointer_type)
-

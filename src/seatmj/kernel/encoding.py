@@ -22,8 +22,8 @@ from .block import (
     LOG_WIDTH,
     MAGIC_VALUE,
     Slot,
-    refresh_stale_caches,
     block_size,
+    refresh_stale_caches,
     write_fields,
 )
 

@@ -40,7 +40,6 @@ from ..biodynamic import biodynamic_forces
 from ..damper import current_for_force, damper_force, mrea_yield_for_force
 from ..excitation import advance_floor_velocity, floor_motion
 from ..faults import check_inputs, drive, fallback_event, measure
-from .intrinsics import as_f64_ptr, call_law, call_observer
 from .block import (
     DMP_MREA,
     ERR_LOG_FULL,
@@ -58,6 +57,7 @@ from .block import (
     Slot,
     register_layout_reader,
 )
+from .intrinsics import as_f64_ptr, call_law, call_observer
 
 
 @njit(cache=True, error_model="numpy")
