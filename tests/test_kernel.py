@@ -217,7 +217,7 @@ def test_a_cleared_block_raises(sdof_50m):
     before stepping."""
     sim = Simulation(sdof_50m, Sine(A_02G, 5.0), FieldOff())
     sim.block[:] = 0.0
-    with pytest.raises(SimulationError, match="not written by kernel.encode"):
+    with pytest.raises(SimulationError, match=r"not written by kernel\.encode"):
         sim.step(100)
 
 
