@@ -204,6 +204,91 @@ def full_factorial() -> dict[str, dict]:
     return out
 
 
+FIGURE_LAWS = ("vlea", "vpea", "cla", "stroke-target", "constant-yield")
+"""The laws with a figure ``<law>.png`` (their severe-pulse drops; CLA: all)."""
+LAW_NAMES = {
+    "passive": "passive viscous",
+    "constant-yield": "constant yield",
+    "vlea": "VLEA (load limiting, 14.5 g)",
+    "vpea": "VPEA (notched load profile)",
+    "cla": "CLA (crash-load adaptive)",
+    "stroke-target": "stroke-targeting law",
+}
+OCCUPANT_NAMES = {"5f": "5th % female", "50m": "50th % male", "95m": "95th % male"}
+PULSE_NAMES = {
+    "severe": "severe",
+    "medium": "medium",
+    "minor": "minor",
+    "far-29.562-test1": "FAR 29.562 test 1",
+}
+OCCUPANT_COLORS = {"5f": "tab:red", "50m": "tab:blue", "95m": "tab:green"}
+TAU_LINESTYLES = {0: "-", 10: "--", 20: ":"}
+TAU_MARKERS = {0: "o", 10: "s", 20: "^"}
+PULSE_MARKERS = {"severe": "o", "medium": "s", "minor": "^", "far-29.562-test1": "D"}
+
+
+def drop_styles(cases) -> tuple[dict, dict, str]:
+    """Line styles, legend labels and the common part of a set of drop cases
+    ``(law, occupant, pulse, tau_ms)``: colour per occupant, line style per damper
+    lag, marker per pulse where the pulse varies, else per lag (filled at 0 ms,
+    open with lag), markers staggered from curve to curve so that coinciding
+    curves both show; the labels name only the factors that vary within the set,
+    the common part the others."""
+    cases = list(cases)
+    occupants = {c[1] for c in cases}
+    pulses = {c[2] for c in cases}
+    taus = {c[3] for c in cases}
+    common = []
+    if len(occupants) == 1:
+        common.append(OCCUPANT_NAMES[next(iter(occupants))])
+    if len(pulses) == 1:
+        common.append(f"{PULSE_NAMES[next(iter(pulses))]} pulse")
+    if len(taus) == 1:
+        common.append(f"damper lag {next(iter(taus))} ms")
+    styles, labels = {}, {}
+    for k, case in enumerate(cases):
+        _, occupant, pulse, tau = case
+        parts = []
+        if len(occupants) > 1:
+            parts.append(OCCUPANT_NAMES[occupant])
+        if len(pulses) > 1:
+            parts.append(f"{PULSE_NAMES[pulse]} pulse")
+        if len(taus) > 1:
+            parts.append(f"lag {tau} ms")
+        label = ", ".join(parts) or OCCUPANT_NAMES[occupant]
+        color = OCCUPANT_COLORS[occupant]
+        marker = PULSE_MARKERS[pulse] if len(pulses) > 1 else TAU_MARKERS.get(tau, "v")
+        labels[case] = label
+        styles[label] = {
+            "color": color,
+            "ls": TAU_LINESTYLES.get(tau, "-."),
+            "marker": marker,
+            "mfc": color if tau == 0 else "white",
+            "markevery": ((0.011 * k) % 0.08, 0.08),
+            "ms": 4.5,
+            "lw": 1.2,
+        }
+    return styles, labels, ", ".join(common)
+
+
+def law_figure(law: str, drops: dict):
+    """``<law>.png``: the lumbar load against time and the load-stroke profile of
+    the drops ``drops`` (case -> result) of one law, each drop in its own style
+    (:func:`drop_styles`), the legend right of the axes, ordered by occupant,
+    pulse and lag.  Returns the figure."""
+    order = sorted(drops, key=lambda c: (OCCUPANTS.index(c[1]), CERT_PULSES.index(c[2]), c[3]))
+    drops = {case: drops[case] for case in order}  # the legend by occupant, pulse, lag
+    styles, labels, common = drop_styles(drops)
+    named = {labels[case]: res for case, res in drops.items()}
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.5), layout="constrained")
+    plot_drops(named, "lumbar_load_n", axes[0], 1e-3, "lumbar load [kN]", styles, "x-small")
+    plot_load_stroke(named, axes[1], "x-small", styles)
+    axes[0].get_legend().remove()
+    axes[1].legend(fontsize="small", loc="upper left", bbox_to_anchor=(1.02, 1.0))
+    fig.suptitle(f"MREA seat, {LAW_NAMES.get(law, law)}" + (f": {common}" if common else ""))
+    return fig
+
+
 def main() -> int:
     ap = parser(__doc__.splitlines()[0], "chapter_3")
     ap.add_argument("--full-grid", action="store_true", help="robustness grid's full factorial")
@@ -250,16 +335,13 @@ def main() -> int:
     print(f"\n{len(results)} drops in {elapsed:.1f} s (2 threads)")
 
     # figures: time responses and load-stroke profiles of the severe-pulse laws
-    for law in ("vlea", "vpea", "cla", "stroke-target", "constant-yield"):
-        fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+    for law in FIGURE_LAWS:
         drops = {
-            key(case): res
+            case: res
             for case, res in results.items()
             if case[0] == law and (case[2] in ("severe",) or law == "cla")
         }
-        plot_drops(drops, "lumbar_load_n", axes[0], 1e-3, "lumbar load [kN]", None, "x-small")
-        plot_load_stroke(drops, axes[1], "x-small")
-        fig.suptitle(f"MREA seat, {law}")
+        fig = law_figure(law, drops)
         save_figure(fig, out / f"{law}.png")
         plt.close(fig)
 

@@ -63,6 +63,7 @@ from .kernel import LOG_WIDTH
 from .laws import Controller
 from .metrics import single_bin_dft
 from .models import Plant
+from .published import ROTOR_1P_HZ, ROTOR_4P_HZ, ROTOR_8P_HZ
 from .simulation import Simulation, Trace, check_floor_motion
 
 MIN_STEPS_PER_PERIOD = 100
@@ -82,8 +83,8 @@ SATURATION_FRACTION = 0.01
 """A point is flagged ``saturated`` when the damper sits at its maximum current
 for more than this fraction of its measurement window while a force law
 asks for more [-]."""
-ROTOR_HARMONICS_HZ = {"1P": 4.3, "4P": 17.2, "8P": 34.4}
-"""SH-60 rotor harmonics [Hz] (docs/physics.md; README)."""
+ROTOR_HARMONICS_HZ = {"1P": ROTOR_1P_HZ, "4P": ROTOR_4P_HZ, "8P": ROTOR_8P_HZ}
+"""SH-60 rotor harmonics [Hz] (``seatmj.published``: 1P and the blade count)."""
 
 
 SWEEP_STARTS = ("previous", "rest")
