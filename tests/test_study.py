@@ -24,6 +24,7 @@ from seatmj import cli, study
 from seatmj.crash import CrashJob, run_crash_job
 from seatmj.errors import ParameterError
 from seatmj.runners import SweepJob, build_plant, job_controller, run_sweep_job
+from seatmj.sweep import SweepSettings
 
 try:
     import tomllib
@@ -189,7 +190,7 @@ def test_interrupted_study_resumes_without_duplicates_or_gaps(tmp_path):
 
 def test_a_raising_case_is_recorded_and_the_rest_finish(tmp_path, capsys):
     good, missing = tmp_path / "pulse.csv", tmp_path / "missing.csv"
-    # a 20 g, 40 ms triangle sampled at 2 kHz (the CFC 60 filter needs > 1 kHz)
+    # a 20 g, 40 ms triangle sampled at 2 kHz (the CFC 60 filter needs >= 604 Hz)
     rows = "".join(f"{t / 2000},{20 * (1 - abs(t - 40) / 40)}\n" for t in range(81))
     good.write_text("time_s,accel_g\n" + rows)
     text = (
@@ -386,16 +387,69 @@ def test_study_faults_reach_the_run():
         (c.inputs["control"], bool(c.inputs["faults"])): study.run_case("crash", c.id, c.inputs)
         for c in spec.cases()
     }
+    # a power loss cannot act on the unpowered law: that case is refused, not run
+    refused = rows.pop(("passive", True))
+    assert refused["status"] == "failed" and "cannot act" in refused["error"]
     assert all(r["status"] == "ok" for r in rows.values())
     stroke = {k: r["metrics"]["stroke_used_m"] for k, r in rows.items()}
     assert stroke[("vlea", True)] == pytest.approx(stroke[("passive", False)], rel=1e-9)
-    assert stroke[("passive", True)] == pytest.approx(stroke[("passive", False)], rel=1e-9)
     assert abs(stroke[("vlea", False)] - stroke[("vlea", True)]) > 0.01  # 10 mm: powered
 
 
-def test_sweep_study_faults_reach_the_job():
-    job = study.make_job("sweep", {"faults": ["power-loss@0.5"], "frequencies_hz": [4.0]})
-    assert [f.spec() for f in job.faults] == ["power-loss@0.5"]
+SWEEP_FAULTS_TOML = """
+kind = "sweep"
+[base]
+seat = "sdof"
+occupant = "50m"
+frequencies_hz = [4.3, 17.2]
+[grid]
+control = ["skyhook", "off"]
+faults = [["power-loss@0"], []]
+"""
+# (the off law with the power loss is a case that cannot act: refused, the study exits 1)
+
+
+def test_sweep_study_cases_run_with_their_faults(tmp_path):
+    """A sweep study's case runs its faults (issue 20 item 5.1), through ``seatmj study``.
+
+    Physics: a power loss at t = 0 leaves the coil unpowered from the first step.  Its
+    current decays as ``I(t) = I(0) exp(-t / COIL_TAU_S)`` from ``I(0) = 0`` (no current
+    flows before the first step), so it is 0 A throughout and the coil's 8 ms time
+    constant plays no part: a skyhook case with the fault is the field-off seat, and
+    its |T| are those of the fault-free field-off case.  The comparison's tolerance is
+    the sweep's own settling step, ``rtol |T| + atol`` (SweepSettings): the two runs
+    are the same dynamics, but with a fault only blocks that start after the fault has
+    taken effect (``Fault.settled_s``, 10 tau_coil = 80 ms) count, so the faulted run
+    drops the first block and may settle one window later, and two consecutive windows
+    of a settled point differ by at most that step.  The fault-free skyhook case
+    differs from them by far more (about 1.0 against 1.9 at 4.3 Hz)."""
+    out = tmp_path / "out"
+    path = _write(tmp_path, SWEEP_FAULTS_TOML)
+    assert cli.main(["study", str(path), "--out", str(out), "--workers", "1", "--quiet"]) == 1
+    rows = {(r["control"], r["faults"] != "[]"): r for r in study.read_results(out / "results.csv")}
+    assert len(rows) == 4 and rows.pop(("off", True))["status"] == "failed"
+    assert all(r["status"] == "ok" for r in rows.values())
+    settings = SweepSettings()
+    for i in range(2):
+        col = f"transmissibility.seat_z.{i}"
+        t = {k: float(r[col]) for k, r in rows.items()}
+        assert all(rows[k][f"converged.{i}"] == "true" for k in rows)
+        tol = settings.rtol * t[("off", False)] + settings.atol
+        assert abs(t[("skyhook", True)] - t[("off", False)]) <= tol, col
+    t0 = {k: float(r["transmissibility.seat_z.0"]) for k, r in rows.items()}
+    assert t0[("skyhook", True)] - t0[("skyhook", False)] > 0.5  # powered skyhook at 4.3 Hz
+
+
+def test_sweep_study_cases_run_with_their_sensors():
+    """A sweep case's ``sensors`` reach the run: with realistic sensors the case is the
+    sweep runner's with them (same seed: identical), and differs from the ideal one."""
+    base = {"seat": "sdof", "occupant": "50m", "control": "skyhook", "frequencies_hz": [4.3]}
+    got = {s: study.run_case("sweep", s, {**base, "sensors": s}) for s in ("ideal", "realistic")}
+    assert all(r["status"] == "ok" for r in got.values())
+    ref = run_sweep_job(SweepJob(**{**base, "frequencies_hz": (4.3,), "sensors": "realistic"}))
+    col = "transmissibility.seat_z.0"
+    assert got["realistic"]["metrics"][col] == ref.transmissibility["seat_z"][0]
+    assert abs(got["realistic"]["metrics"][col] - got["ideal"]["metrics"][col]) > 1e-3
 
 
 def test_a_study_samples_the_hook_gain():

@@ -28,11 +28,12 @@ import argparse
 import contextlib
 import logging
 import math
+import re
 import sys
 from pathlib import Path
 
 from . import __version__, defaults
-from .errors import SeatmjError
+from .errors import SeatmjError, SimulationError
 from .hardware import AVAILABLE_STROKE_M
 from .units import G
 
@@ -89,6 +90,9 @@ class _StoreTrue(argparse._StoreTrueAction):
         _record_given(namespace, self.dest)
 
 
+_NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
+
+
 class _Parser(argparse.ArgumentParser):
     """One-line errors, defaults in --help, and a record of the options given
     (``args.given``) for the not-applicable table."""
@@ -99,6 +103,9 @@ class _Parser(argparse.ArgumentParser):
         self.register("action", None, _Store)
         self.register("action", "store", _Store)
         self.register("action", "store_true", _StoreTrue)
+        # a negative number in scientific notation (-1e-5) is a value, not an option:
+        # argparse's own pattern knows only -1 and -1.5 (checked: tests/test_user_errors.py)
+        self._negative_number_matcher = _NEGATIVE_NUMBER
 
     def error(self, message: str) -> None:  # one clear line, status 2
         self.exit(2, f"seatmj: error: {message}\n")
@@ -211,6 +218,11 @@ NOT_APPLICABLE = {
             lambda a: a.seat != "unmodified",
             "the unmodified seat has no MR damper: --damper-linear does not apply",
         ),
+        (
+            "rollers",
+            lambda a: a.seat != "sdof",
+            "the SDOF seat has no rollers: --rollers does not apply",
+        ),
     ],
     "crash": [
         (
@@ -227,9 +239,14 @@ NOT_APPLICABLE = {
                     or (a.seat == "mrea" and a.control == "constant-yield")
                 )
             ),
-            "--tau-ms (the lag on a desired force) does not apply: the unmodified seat has no "
-            "damper, and the retrofit's off/constant and the MREA's constant-yield laws ask for "
-            "no force",
+            lambda a: (
+                "--tau-ms (the lag on a desired force) does not apply: "
+                + (
+                    "the unmodified seat has no damper"
+                    if a.seat == "unmodified"
+                    else f"the {a.control or 'off'} law of the {a.seat} seat asks for no force"
+                )
+            ),
         ),
         (
             "shape",
@@ -246,14 +263,23 @@ NOT_APPLICABLE = {
 NOT_APPLICABLE["ride"] = [
     rule for rule in NOT_APPLICABLE["sweep"] if rule[0] not in ("fmin", "fmax", "points")
 ]
+_SENSOR_SEED_RULE = (
+    "sensor_seed",
+    lambda a: a.sensors == "realistic",
+    "--sensor-seed applies only with --sensors realistic (ideal sensors have no noise)",
+)
+for _command in ("sweep", "ride", "crash"):
+    NOT_APPLICABLE[_command].append(_SENSOR_SEED_RULE)
 
 
 def check_applicable(args) -> None:
-    """Raise for an option given that does not apply to the others (``NOT_APPLICABLE``)."""
+    """Raise for an option given that does not apply to the others (``NOT_APPLICABLE``:
+    ``(dest, applies(args), message)``, the message a string or a function of ``args``
+    that words it for the seat and law given)."""
     given = getattr(args, "given", set())
     for dest, applies, message in NOT_APPLICABLE.get(args.command, ()):
         if dest in given and not applies(args):
-            raise SeatmjError(message)
+            raise SeatmjError(message(args) if callable(message) else message)
 
 
 def prepare_outputs(args, marker: str) -> Path:
@@ -408,15 +434,16 @@ def _seat_from_sweep(result, path: Path, frequency_hz, psd_g2) -> dict:
     return {"file": str(path), **out}
 
 
-def _pair(text: str, what: str) -> tuple[float, float]:
-    """``A:B`` as two floats; SeatmjError naming ``what`` otherwise."""
+def _pair(text: str, what: str, form: str) -> tuple[float, float]:
+    """``X:Y`` as two floats; SeatmjError naming ``what`` and its ``form`` (as in the
+    option's help, e.g. ``F:A``) otherwise."""
     parts = text.split(":")
     try:
         if len(parts) != 2:
             raise ValueError
         return float(parts[0]), float(parts[1])
     except ValueError:
-        raise SeatmjError(f"{what} must be two numbers A:B, got {text!r}") from None
+        raise SeatmjError(f"{what} must be two numbers {form}, got {text!r}") from None
 
 
 def _add_ride(sub) -> None:
@@ -479,7 +506,9 @@ def _ride_excitation(args):
         return cockpit_preset(args.cockpit or "sh60-illustrative", seed=args.seed)
     harmonics = []
     for text in args.harmonic:
-        f, a = _pair(text, "--harmonic")
+        f, a = _pair(text, "--harmonic", "F:A (frequency Hz : amplitude g)")
+        if not (math.isfinite(a) and a > 0):
+            raise SeatmjError(f"--harmonic amplitude must be positive, got {a:g} g in {text!r}")
         harmonics.append(Harmonic(f, a * G))
     kw = {"harmonics": tuple(harmonics), "seed": args.seed}
     if args.random_psd is not None and args.psd_file is not None:
@@ -487,7 +516,7 @@ def _ride_excitation(args):
     if args.random_psd is not None:
         if args.random_band is None:
             raise SeatmjError("--random-psd needs --random-band F1:F2")
-        f1, f2 = _pair(args.random_band, "--random-band")
+        f1, f2 = _pair(args.random_band, "--random-band", "F1:F2 (Hz)")
         if not f2 > f1:
             raise SeatmjError(f"--random-band needs F2 > F1, got {args.random_band}")
         if not args.random_psd > 0:
@@ -545,6 +574,11 @@ def _cmd_ride(args) -> int:
     return 0
 
 
+MODES_ROLLERS = ("rolling", "stuck")
+"""``modes --rollers`` choices, default first (``seatmj.modes.ROLLERS``; kept here so the
+parser does not import MuJoCo)."""
+
+
 def _add_modes(sub) -> None:
     p = sub.add_parser(
         "modes",
@@ -552,7 +586,8 @@ def _add_modes(sub) -> None:
         description="Modes of the seat linearized about its static equilibrium. The MR "
         "damper is left out: its force comes from the control callback, which the "
         "linearization does not run, so the damping ratios are the model's passive "
-        "damping only (none on the SDOF seat).",
+        "damping only (none on the SDOF seat). The rollers roll on the columns (their "
+        "contacts carry normal load only, as the sweeps see them) unless --rollers stuck.",
     )
     _add_seat_args(p)
     p.add_argument("--fmax", type=finite, default=60.0, help="highest mode reported [Hz]")
@@ -560,6 +595,13 @@ def _add_modes(sub) -> None:
         "--damper-linear",
         action="store_true",
         help="include the MR damper as its off-state force linearized about v = 0",
+    )
+    p.add_argument(
+        "--rollers",
+        choices=MODES_ROLLERS,
+        default=MODES_ROLLERS[0],
+        help="roller-column contacts in the linearization: rolling (normal load only, as "
+        "the sweeps see them) or stuck (their friction held in stick)",
     )
     p.add_argument("--out", type=out_dir, required=True, help="output folder")
     p.set_defaults(func=_cmd_modes)
@@ -569,7 +611,14 @@ def _cmd_modes(args) -> int:
     from . import runners
     from .damper import MRDamper
     from .io import write_json
-    from .modes import MR_DAMPER_LINEAR_NOTE, MR_DAMPER_NOTE, damper_linear_damping, modes_table
+    from .modes import (
+        MR_DAMPER_LINEAR_NOTE,
+        MR_DAMPER_NOTE,
+        ROLLERS,
+        ROLLERS_NOTES,
+        damper_linear_damping,
+        modes_table,
+    )
 
     check_applicable(args)
     job = runners.SweepJob(
@@ -587,9 +636,18 @@ def _cmd_modes(args) -> int:
         damper = MRDamper()
         damping = damper_linear_damping(damper)
         note = MR_DAMPER_LINEAR_NOTE.format(c=damping, v=damper.v_eps)
-    modes = runners.run_modes(job, fmax_hz=args.fmax, damper_n_s_per_m=damping)
+    modes = runners.run_modes(
+        job, fmax_hz=args.fmax, damper_n_s_per_m=damping, rollers=args.rollers
+    )
+    if job.seat == "sdof":
+        rollers, linearization, roller_note = None, "no rollers (the SDOF seat)", None
+    else:
+        rollers, linearization = args.rollers, ROLLERS[args.rollers]
+        roller_note = ROLLERS_NOTES[args.rollers]
     print(f"note: {note}")
-    print(modes_table(modes))
+    if roller_note:
+        print(f"note: {linearization}: {roller_note}")
+    print(modes_table(modes, linearization=linearization))
     write_json(
         out / "modes.json",
         {
@@ -597,6 +655,9 @@ def _cmd_modes(args) -> int:
             "occupant": job.occupant,
             "mass_kg": job.mass_kg,
             "cushion": job.cushion,
+            "rollers": rollers,
+            "linearization": linearization,
+            "linearization_note": roller_note,
             "mr_damper": note,
             "damper_linear_n_s_per_m": damping,
             "modes": [
@@ -719,11 +780,7 @@ def _check_pulse_file(args) -> None:
     if args.pulse_file is None:
         return
     path = Path(args.pulse_file)
-    data = read_table_csv(path, ("time_s", "accel_g"), "pulse file")
-    if data.shape[0] < 2:
-        raise SeatmjError(f"pulse file {path} needs at least two data rows")
-    if not all(math.isfinite(v) for v in data.ravel()):
-        raise SeatmjError(f"pulse file {path} has non-finite values")
+    read_table_csv(path, ("time_s", "accel_g"), "pulse file", min_rows=2)
 
 
 def _print_crash_summary(summary: dict) -> None:
@@ -834,19 +891,39 @@ def _cmd_study(args) -> int:
     workers = args.workers if args.workers is not None else (os.cpu_count() or 1)
     if workers < 1:
         raise SeatmjError(f"--workers must be >= 1, got {workers}")
-    spec = study.load_study(args.file)
+    # the file and the folder are checked before anything in the folder is touched: a bad
+    # file or another study's folder leaves it as it was (and the line says so)
+    try:
+        spec = study.load_study(args.file)
+    except study.StudyError as exc:
+        raise study.StudyError(f"{exc}{study.folder_note(args.out)}") from None
+    study.check_folder(spec, args.out)
     study.prepare(args.out)  # an unwritable folder fails before any worker starts
     progress = Progress(f"study {args.file.name}", enabled=not args.quiet)
-    if args.dask is not None:
-        runner = study.DaskExecutor(args.dask, workers)
-        label, workers = runner.label, runner.workers
-    else:
-        runner = study.process_executor(workers)
-        label = "process"
-    with runner as executor:
-        summary = study.run_study(
-            spec, args.out, executor, workers, label, progress, args.retry_failed
+    summary = None
+    try:
+        if args.dask is not None:
+            runner = study.DaskExecutor(args.dask, workers)
+            label, workers = runner.label, runner.workers
+        else:
+            runner = study.process_executor(workers)
+            label = "process"
+        with runner as executor:
+            summary = study.run_study(
+                spec, args.out, executor, workers, label, progress, args.retry_failed
+            )
+    except study.StudyInterrupted as exc:  # after the pool was stopped: one line
+        print(f"seatmj: interrupted; {exc}", file=sys.stderr)
+        return 130
+    except KeyboardInterrupt:
+        if summary is None:
+            raise  # before any case ran: main's line
+        print(
+            "seatmj: interrupted while the workers stopped; the study had finished: "
+            f"wrote {args.out / study.RESULTS_CSV}, {args.out / study.STUDY_JSON}",
+            file=sys.stderr,
         )
+        return 130
     if not args.quiet:
         rate = summary["cases_per_s"]
         print(
@@ -964,7 +1041,9 @@ def main(argv: list[str] | None = None) -> int:
         try:
             code = args.func(args)
         except SeatmjError as exc:
-            extra = f" (MuJoCo: {warnings[0]})" if warnings else ""
+            # MuJoCo's own words (with its time) explain a failed simulation, nothing else
+            simulation = isinstance(exc, SimulationError)
+            extra = f" (MuJoCo: {warnings[0]})" if warnings and simulation else ""
             line = " ".join(f"{exc}{extra}".split())  # one line, whatever the message holds
             print(f"seatmj: error: {line}", file=sys.stderr)
             return 2

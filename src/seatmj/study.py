@@ -29,7 +29,15 @@ hash of the case's inputs and written atomically as each case finishes; at
 the end ``DIR/results.csv`` is rebuilt from the case files and
 ``DIR/study.json`` is written last (both are removed when a run starts, so
 neither is ever stale).  A re-run skips the cases whose files exist; a case
-that raises is recorded as failed and the study goes on.
+that raises is recorded as failed and the study goes on.  Before anything in
+``DIR`` is touched, the file is validated (an empty ``[grid]`` or ``[sample]``
+table is refused, as an empty list is) and ``DIR`` is checked: a folder holding
+a case file that is not one of the study's cases is another study's and is
+refused (:func:`check_folder`).  An interrupted study keeps its finished cases
+and says so (:class:`StudyInterrupted`).
+
+Workers (:class:`StudyPool`) ignore Ctrl-C (the parent stops them) and exit when
+their parent dies, however it dies.
 
 Results do not depend on the executor or the number of workers: every case is
 deterministic, a worker's cached seat is never changed by a run, and the
@@ -38,6 +46,7 @@ rows are written in the study's own case order.
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import dataclasses
 import hashlib
@@ -48,7 +57,9 @@ import json
 import math
 import multiprocessing
 import os
+import signal
 import sys
+import threading
 import time
 import traceback
 import types
@@ -66,10 +77,8 @@ from .crash import CrashJob, run_crash_job
 from .errors import ParameterError, SeatmjError
 from .faults import parse_faults
 from .io import _jsonable, atomic_write, prepare_output_dir, write_json
-from .runners import SweepJob, build_damper, build_plant, job_controller
+from .runners import SweepJob, build_plant, run_sweep_job
 from .sh60 import CALIBRATED, SeatParameters
-from .sweep import run_sweep
-from .units import G
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -238,6 +247,14 @@ def parse_study(data: dict, source: str = "study") -> StudySpec:
         table = data.get(name, {})
         if not isinstance(table, dict):
             raise StudyError(f"{source}: [{name}] must be a table")
+        # a [grid] or [sample] written with nothing in it is an unfinished file, as an
+        # empty list is (zero values); a study of [base] alone is written without them
+        if name in data and name != "base" and not table:
+            what = "a field's list of values" if name == "grid" else "n and a [low, high] range"
+            raise StudyError(
+                f"{source}: [{name}] is empty: give {what}, or remove the table "
+                "(without [grid] and [sample] a study is the one case of [base])"
+            )
         tables[name] = table
     seen: dict[str, str] = {}
 
@@ -351,9 +368,15 @@ def _bounded(cache: dict) -> dict:
 
 
 def flatten(obj, prefix: str = "") -> dict:
-    """Nested dicts and lists as one level of dotted names (``pulse.peak_g``, ``x.0``)."""
+    """Nested dicts and lists as one level of dotted names (``pulse.peak_g``, ``x.0``).
+
+    A list of records (dicts, e.g. a crash's ``faults`` and ``fallbacks``), empty or
+    not, stays one value (a JSON list in ``results.csv``): its column is always there.
+    """
     out = {}
-    if isinstance(obj, dict):
+    if isinstance(obj, (list, tuple)) and all(isinstance(v, dict) for v in obj) and prefix:
+        out[prefix[:-1]] = list(obj)
+    elif isinstance(obj, dict):
         for k, v in obj.items():
             out.update(flatten(v, f"{prefix}{k}."))
     elif isinstance(obj, (list, tuple)) or type(obj).__name__ == "ndarray":
@@ -375,12 +398,9 @@ def _sweep_metrics(job) -> tuple[dict, dict]:
     if key not in _PLANTS:
         _PLANTS[key] = build_plant(job)
     plant = _bounded(_PLANTS)[key]
-    controller = job_controller(job, plant)
-    damper, friction = build_damper(job, plant)
-    # one process per case: the frequencies run one after the other
-    result = run_sweep(
-        plant, job.frequencies_hz, job.amplitude_g * G, controller, damper, friction, workers=1
-    )
+    # the sweep runner itself, so a case runs with everything its job names (law,
+    # damper, faults, sensors); one process per case: the frequencies one after the other
+    result = run_sweep_job(job, plant=plant, workers=1)
     metrics = {
         "frequency_hz": result.frequency_hz,
         "transmissibility": result.transmissibility,
@@ -475,11 +495,189 @@ def _warm() -> int:
     return os.getpid()
 
 
-def process_executor(workers: int) -> Executor:
+PARENT_POLL_S = 0.25
+"""How often a worker checks that the process that started it is alive [s]."""
+
+_PR_SET_PDEATHSIG = 1  # <linux/prctl.h>
+
+
+def _exit_with_parent(parent_pid: int, death_signal: bool) -> None:
+    """Make this worker exit when ``parent_pid`` dies (however it dies: SIGKILL included).
+
+    On Linux ``prctl(PR_SET_PDEATHSIG, SIGTERM)`` has the kernel send SIGTERM at once
+    (it fires when the *thread* that started the worker ends, so only for a pool made in
+    the main thread); everywhere a daemon thread polls ``os.getppid()`` (the worker is
+    re-parented when its parent dies) and ends the process.  A parent that died before
+    this ran is caught by the first check.
+    """
+    if death_signal and sys.platform.startswith("linux"):
+        try:
+            import ctypes
+
+            libc = ctypes.CDLL(None, use_errno=True)
+            libc.prctl(
+                ctypes.c_int(_PR_SET_PDEATHSIG),
+                ctypes.c_ulong(signal.SIGTERM),
+                ctypes.c_ulong(0),
+                ctypes.c_ulong(0),
+                ctypes.c_ulong(0),
+            )
+        except (OSError, AttributeError):  # no libc or no prctl: the thread still watches
+            pass
+    if os.getppid() != parent_pid:
+        os._exit(1)
+
+    def watch() -> None:
+        while os.getppid() == parent_pid:
+            time.sleep(PARENT_POLL_S)
+        os._exit(1)
+
+    threading.Thread(target=watch, name="seatmj-parent-watch", daemon=True).start()
+
+
+def _worker_init(parent_pid: int, death_signal: bool) -> None:
+    """A pool worker's set-up: Ctrl-C is the parent's to handle (it stops the pool), the
+    worker exits with its parent, then the kernel is loaded."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    _exit_with_parent(parent_pid, death_signal)
+    _warm()
+
+
+@contextlib.contextmanager
+def _sigint_held():
+    """Block SIGINT in this (the main) thread for the block.
+
+    A worker started in the block inherits the blocked signal (the signal mask survives
+    fork and exec), so a Ctrl-C sent to the whole process group, as a terminal sends it,
+    never reaches a worker still importing seatmj (before its initializer can ignore it);
+    the threads the pool starts in the block inherit it too.  A Ctrl-C held meanwhile is
+    delivered to this thread when the block ends.
+    """
+    if not hasattr(signal, "pthread_sigmask") or (
+        threading.current_thread() is not threading.main_thread()
+    ):
+        yield
+        return
+    previous = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
+
+
+class StudyPool(ProcessPoolExecutor):
+    """A pool of spawned worker processes for studies.
+
+    Its workers ignore Ctrl-C (the parent gets it and stops them) and exit when the
+    parent dies (:func:`_exit_with_parent`), so a killed study leaves no worker or
+    resource tracker running and holding the caller's terminal.  Leaving its ``with``
+    block on an exception (an interrupt, a failure) stops the workers at once
+    (:meth:`stop`) instead of waiting for their running cases.  Submit from the thread
+    that made the pool: a worker starts in ``submit`` and, on Linux, gets SIGTERM when
+    the thread that started it ends.
+    """
+
+    def __init__(self, workers: int) -> None:
+        main = threading.current_thread() is threading.main_thread()
+        super().__init__(
+            max_workers=workers,
+            mp_context=multiprocessing.get_context("spawn"),
+            initializer=_worker_init,
+            initargs=(os.getpid(), main),
+        )
+
+    def submit(self, fn, /, *args, **kwargs):
+        with _sigint_held():  # a spawned pool starts its workers in submit
+            return super().submit(fn, *args, **kwargs)
+
+    def stop(self) -> None:
+        """Terminate the workers now (their running cases are lost) and shut down."""
+        terminate = getattr(super(), "terminate_workers", None)  # Python >= 3.14
+        if terminate is not None:
+            terminate()
+            return
+        # the pending futures are left to the pool, which fails them when it sees its
+        # workers gone (cancelling them first trips Python 3.11's pool, InvalidStateError)
+        for process in list((self._processes or {}).values()):
+            with contextlib.suppress(Exception):
+                process.terminate()
+        self.shutdown(wait=True)
+
+    def __exit__(self, exc_type, exc, tb) -> bool:
+        if exc_type is None:
+            try:
+                self.shutdown(wait=True)
+            except BaseException:  # Ctrl-C while the idle workers exit: end them now
+                self.stop()
+                raise
+        else:
+            self.stop()
+        return False
+
+
+def process_executor(workers: int) -> StudyPool:
     """A pool of ``workers`` fresh (spawned) processes, each with the kernel loaded."""
-    return ProcessPoolExecutor(
-        max_workers=workers, mp_context=multiprocessing.get_context("spawn"), initializer=_warm
-    )
+    return StudyPool(workers)
+
+
+DASK_CONNECT_TIMEOUT_S = 10.0
+"""Time-out of the connection to a Dask scheduler, its handshake included [s]."""
+
+
+def _dask_handshake(address: str, timeout: float) -> None:
+    """Open a comm to ``address`` and complete Dask's handshake within ``timeout`` s.
+
+    ``distributed.comm.connect`` bounds the TCP connection by its time-out but then reads
+    the peer's handshake without one: a server that accepts and never answers (an HTTP
+    server waiting for a request line) holds ``Client(address)`` for ever, and one that
+    answers with other bytes has them read as a frame length (a MemoryError for exabytes).
+    This runs it on its own event loop, in its own thread (the caller may have a loop),
+    under ``asyncio.wait_for``.  Raises OSError naming what went wrong.
+    """
+    import asyncio
+    from concurrent.futures import ThreadPoolExecutor
+
+    import distributed.comm
+    from distributed.comm.addressing import get_address_host_port, parse_address
+    from distributed.comm.registry import get_backend
+
+    get_backend(parse_address(address)[0])  # ValueError: not an address (said as such)
+    get_address_host_port(address)  # ValueError: no port
+
+    async def handshake() -> None:
+        comm = await asyncio.wait_for(distributed.comm.connect(address, timeout=timeout), timeout)
+        await comm.close()
+
+    with ThreadPoolExecutor(1, thread_name_prefix="seatmj-dask-handshake") as pool:
+        try:
+            pool.submit(asyncio.run, handshake()).result()
+        except (asyncio.TimeoutError, TimeoutError):
+            raise OSError(
+                f"no Dask handshake within {timeout:g} s: something listens there, "
+                "but not a Dask scheduler (check the address and port)"
+            ) from None
+        except OSError:
+            raise
+        except Exception as exc:  # MemoryError, a decoding error: bytes that are not Dask's
+            raise OSError(
+                "it answered, but not in Dask's protocol "
+                f"({type(exc).__name__}): not a Dask scheduler (check the address and port)"
+            ) from None
+
+
+def _connect_client(client_cls, address: str, timeout: float):
+    """``Client(address)`` after :func:`_dask_handshake`, its connections bounded by
+    ``timeout`` (``Client(timeout=...)`` and ``distributed.comm.timeouts.connect``)."""
+    import dask
+
+    _dask_handshake(address, timeout)
+    try:
+        with dask.config.set({"distributed.comm.timeouts.connect": f"{timeout:g}s"}):
+            return client_cls(address, timeout=timeout)
+    except (OSError, TimeoutError, ValueError):
+        raise
+    except Exception as exc:  # MemoryError, an assertion on the reply: not a scheduler
+        raise OSError(f"its reply is not a Dask scheduler's ({type(exc).__name__})") from None
 
 
 class DaskExecutor:
@@ -504,7 +702,7 @@ class DaskExecutor:
                 )
                 self.client = Client(self.cluster)
             else:
-                self.client = Client(address, timeout=10)
+                self.client = _connect_client(Client, address, DASK_CONNECT_TIMEOUT_S)
         except (OSError, TimeoutError, ValueError) as exc:
             if self.cluster is not None:
                 self.cluster.close()
@@ -538,6 +736,47 @@ def prepare(out: Path) -> Path:
     return out
 
 
+class StudyInterrupted(KeyboardInterrupt):
+    """A study interrupted (Ctrl-C) while its cases ran; the message says what was kept."""
+
+
+def folder_note(out: Path) -> str:
+    """The end of a refusal's line: that ``out`` was not touched, and what it holds."""
+    out = Path(out)
+    if not out.is_dir():
+        return ""
+    note = f"; nothing was run; {out} was left as it was"
+    if (out / STUDY_JSON).exists() or (out / RESULTS_CSV).exists():
+        note += f" (its {RESULTS_CSV} and {STUDY_JSON} are the study's run there before)"
+    return note
+
+
+def check_folder(spec: StudySpec, out: Path) -> None:
+    """Refuse ``out`` if its ``cases/`` holds a case that is not one of ``spec``'s.
+
+    Read-only: it runs before anything in ``out`` is touched.  A folder whose every case
+    file is a case of ``spec`` is this study's (a resume, or the study grown by more grid
+    values): its case files are then rows of the new ``results.csv`` and none is another
+    study's (a case id hashes the kind and every input, so a reused case is the same
+    run).  Anything else would leave case files beside ``results.csv`` that it does not
+    show (a folder of two studies).
+    """
+    folder = Path(out) / CASES_DIR
+    try:
+        names = sorted(p.stem for p in folder.glob("*.json"))
+    except OSError:
+        return
+    ours = {c.id for c in spec.cases()}
+    foreign = [n for n in names if n not in ours]
+    if foreign:
+        raise StudyError(
+            f"{out} holds {len(foreign)} case file(s) of another study "
+            f"({CASES_DIR}/{foreign[0]}.json is not one of this study's {len(ours)} cases): "
+            f"use another --out, or delete {out} to run this study there"
+            f"{folder_note(out)}"
+        )
+
+
 def run_study(
     spec: StudySpec,
     out_dir: Path,
@@ -551,8 +790,12 @@ def run_study(
 
     Each case's record is written to ``cases/<id>.json`` as it arrives; then
     ``results.csv`` (every case, in the study's order) and, last,
-    ``study.json``.  Returns study.json's content.
+    ``study.json``.  Returns study.json's content.  A folder that holds another
+    study's cases is refused first (:func:`check_folder`).  An interrupt raises
+    :class:`StudyInterrupted`, saying what was kept; an executor with a ``stop()``
+    (:class:`StudyPool`) is stopped at once on any exception.
     """
+    check_folder(spec, out_dir)
     out = prepare(out_dir)
     cases = spec.cases()
     records: dict[str, dict] = {}
@@ -565,23 +808,40 @@ def run_study(
     t0 = time.perf_counter()
     if progress:
         progress(skipped, len(cases))
-    futures = [executor.submit(run_case, spec.kind, c.id, c.inputs) for c in todo]
+    futures = []
+
+    def kept() -> str:
+        done = (
+            f"{len(records)} of {len(cases)} cases finished, kept in {out / CASES_DIR}"
+            if records
+            else f"none of the {len(cases)} cases was finished"
+        )
+        return (
+            f"{done}; no {RESULTS_CSV} or {STUDY_JSON} was written: "
+            "run the same command again to resume"
+        )
+
     try:
+        for c in todo:
+            futures.append(executor.submit(run_case, spec.kind, c.id, c.inputs))
         for fut in as_completed(futures):
             try:
                 r = fut.result()
             except BrokenExecutor:
-                raise SeatmjError(
-                    f"a worker process died; the {len(records)} finished cases are kept: "
-                    "run the same command again to resume"
-                ) from None
+                raise SeatmjError(f"a worker process died; {kept()}") from None
             write_json(case_path(out, r["id"]), r)
             records[r["id"]] = r
             if progress:
                 progress(len(records), len(cases))
-    except BaseException:
-        for fut in futures:
-            fut.cancel()
+    except BaseException as exc:
+        stop = getattr(executor, "stop", None)
+        if callable(stop):
+            stop()  # a StudyPool: its workers, running cases and all, end now
+        else:
+            for fut in futures:
+                fut.cancel()
+        if isinstance(exc, KeyboardInterrupt) and not isinstance(exc, StudyInterrupted):
+            raise StudyInterrupted(kept()) from None
         raise
     wall = time.perf_counter() - t0
     ordered = [records[c.id] for c in cases]
