@@ -13,7 +13,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from seatmj import callback, kernel
+from seatmj import callback, cli, kernel
 from seatmj.damper import MRDamper
 from seatmj.errors import CallbackError, SimulationError
 from seatmj.excitation import LogSweep, Sine, TabulatedPulse, TriangularPulse
@@ -338,3 +338,59 @@ def test_reference_floor_velocity_of_a_pulse_is_the_pulse_velocity(pulse, sdof_5
     col = kernel.LOG_COLUMNS.index("floor_vel")
     assert np.min(logs[1][:, col]) < -0.5  # the floor falls: not the old 0
     np.testing.assert_allclose(logs[1][:, col], logs[0][:, col], rtol=1e-12, atol=1e-12)
+
+
+@pytest.mark.parametrize(
+    "argv, result",
+    [
+        (["sweep", "--seat", "sdof", "--frequencies", "5"], "sweep.json"),
+        (["crash", "--seat", "mrea", "--control", "vlea", "--pulse", "severe"], "crash.json"),
+    ],
+    ids=["sweep", "crash"],
+)
+def test_an_unproven_run_exits_1_and_writes_nothing(argv, result, tmp_path, capsys, monkeypatch):
+    """The failure that mujoco 4.2 caused: the callback does nothing. The command says so
+    in one line naming MuJoCo's version, exits 1 and leaves no result file (it exited 0
+    with zero loads and a FAR pass before)."""
+    monkeypatch.setattr("seatmj.simulation.installed", _foreign_callback_installed)
+    out = tmp_path / "o"
+    assert cli.main([*argv, "--out", str(out), "--quiet"]) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "control callback ran 0 times" in err[0], err
+    assert f"mujoco {mujoco.__version__}" in err[0]
+    assert not (out / result).exists()
+
+
+def _simulation_with_excitation(excitation):
+    """``Simulation`` as the runners call it, but stepping ``excitation`` instead."""
+
+    def make(plant, _excitation, *args, **kwargs):
+        return Simulation(plant, excitation, *args, **kwargs)
+
+    return make
+
+
+@pytest.mark.parametrize("kind", ["sine", "pulse"])
+def test_floor_motion_that_is_not_the_one_asked_for_is_refused(kind, sdof_50m, monkeypatch):
+    """The second proof: the excitation the kernel applied (its logged a0) against the one
+    asked for. A run that applied half of it (as a wrong encoding would) raises."""
+    from seatmj import sweep as sweep_module
+    from seatmj.crash import MreaSeat
+    from seatmj.crash import run as crash_run
+    from seatmj.damper import MREA
+    from seatmj.errors import ProofError
+    from seatmj.laws import Passive
+
+    if kind == "sine":
+        monkeypatch.setattr(
+            sweep_module, "Simulation", _simulation_with_excitation(Sine(A_02G / 2, 5.0))
+        )
+        with pytest.raises(ProofError, match="amplitude at 5 Hz"):
+            sweep_module.measure_point(sdof_50m, 5.0, A_02G, FieldOff(), MRDamper())
+        return
+    plant = MreaSeat("50m", "lumped").build()
+    monkeypatch.setattr(
+        crash_run, "Simulation", _simulation_with_excitation(TriangularPulse(5.0, 150.0))
+    )
+    with pytest.raises(ProofError, match="delta-v"):
+        crash_run.run_crash(plant, TriangularPulse(10.0, 300.0), Passive(), MREA())

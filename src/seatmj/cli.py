@@ -33,7 +33,7 @@ import sys
 from pathlib import Path
 
 from . import __version__, defaults
-from .errors import SeatmjError, SimulationError
+from .errors import ProofError, SeatmjError, SimulationError
 from .hardware import AVAILABLE_STROKE_M
 from .units import G
 
@@ -1046,7 +1046,7 @@ def main(argv: list[str] | None = None) -> int:
             extra = f" (MuJoCo: {warnings[0]})" if warnings and simulation else ""
             line = " ".join(f"{exc}{extra}".split())  # one line, whatever the message holds
             print(f"seatmj: error: {line}", file=sys.stderr)
-            return 2
+            return 1 if isinstance(exc, ProofError) else 2
         except MemoryError:
             print("seatmj: error: out of memory: the run is too large", file=sys.stderr)
             return 2

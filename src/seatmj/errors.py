@@ -17,5 +17,11 @@ class SimulationError(SeatmjError, RuntimeError):
     """A simulation that diverged, or whose control law failed while stepping."""
 
 
+class ProofError(SimulationError):
+    """A run that cannot prove its physics ran: the control callback did not run on every
+    step, or the floor motion applied is not the one asked for.  Not the user's input:
+    the command line exits 1 (2 is for input the user can fix)."""
+
+
 class CallbackError(SeatmjError, RuntimeError):
     """A problem installing or removing the global MuJoCo control callback."""

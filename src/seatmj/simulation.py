@@ -27,7 +27,7 @@ from mujoco import rollout
 from . import kernel
 from .callback import installed
 from .damper import MRDamper
-from .errors import ParameterError, SimulationError
+from .errors import ParameterError, ProofError, SimulationError
 from .excitation import NoExcitation
 from .faults import check_applicable, fault_report
 from .faults import encode as fault_encode
@@ -85,7 +85,7 @@ def check_floor_motion(applied: float, asked: float, what: str) -> None:
     """Raise :class:`SimulationError` unless ``applied`` is within ``FLOOR_PROOF_RTOL``
     of ``asked`` (the floor motion a run applied against the one it was given)."""
     if not abs(applied - asked) <= FLOOR_PROOF_RTOL * abs(asked):
-        raise SimulationError(
+        raise ProofError(
             f"the floor motion applied ({what}: {applied:.6g}) is not the one asked for "
             f"({asked:.6g}; mujoco {mujoco.__version__}): the run did not apply its excitation"
         )
@@ -288,12 +288,12 @@ class Simulation:
         """
         where = f"the {self.plant.name} seat (mujoco {mujoco.__version__})"
         if calls != nstep:
-            raise SimulationError(
+            raise ProofError(
                 f"the control callback ran {calls} times in {nstep} steps of {where}: "
                 "the floor motion and the control law were not applied on every step"
             )
         if self._reference is None and self.block[kernel.CLOCK] != states[-1, 0]:
-            raise SimulationError(
+            raise ProofError(
                 f"the control kernel's clock ({self.block[kernel.CLOCK]:.9g} s) does not follow "
                 f"MuJoCo's time ({states[-1, 0]:.9g} s) in {where}"
             )
