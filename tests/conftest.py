@@ -6,7 +6,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from seatmj import kernel
+from seatmj import cli, kernel
 from seatmj.models import SdofSeat
 from seatmj.units import G
 
@@ -70,3 +70,13 @@ def assert_all_named(model: mujoco.MjModel) -> None:
     for obj, count, first in _NAMED_OBJECTS:
         for i in range(first, getattr(model, count)):
             assert mujoco.mj_id2name(model, obj, i), f"unnamed {obj.name} #{i}"
+
+
+def run_cli(capsys, *args):
+    """(exit code, stdout, stderr lines) of ``seatmj *args``."""
+    try:
+        code = cli.main([str(a) for a in args])
+    except SystemExit as exc:  # argparse: bad arguments
+        code = exc.code
+    out, err = capsys.readouterr()
+    return code, out, err.strip().splitlines()

@@ -21,6 +21,8 @@ from seatmj.errors import SimulationError
 from seatmj.modes import ROLLERS, linearization_model, modal_analysis, mujoco_warnings
 from seatmj.vibration_study import peak_of
 
+from .conftest import run_cli as run
+
 
 def suspension_mode(modes):
     return max(modes, key=lambda m: m.share("suspension_stroke"))
@@ -208,16 +210,6 @@ def test_rolling_linearization_is_the_frictionless_seat():
     assert stuck == pytest.approx([10.665, 17.915], abs=2e-3)
     with pytest.raises(ValueError, match="unknown rollers"):
         modal_analysis(plant, rollers="sliding")
-
-
-def run(capsys, *args):
-    """(exit code, stdout, stderr lines) of ``seatmj *args``."""
-    try:
-        code = cli.main([str(a) for a in args])
-    except SystemExit as exc:  # argparse: bad arguments
-        code = exc.code
-    out, err = capsys.readouterr()
-    return code, out, err.strip().splitlines()
 
 
 def test_modes_say_which_linearization(tmp_path, capsys):

@@ -18,15 +18,7 @@ import pytest
 from seatmj import cli, io, sweep
 from seatmj.units import G
 
-
-def run(capsys, *args):
-    """(exit code, stdout, stderr lines) of ``seatmj *args``."""
-    try:
-        code = cli.main([str(a) for a in args])
-    except SystemExit as exc:  # argparse: bad arguments
-        code = exc.code
-    out, err = capsys.readouterr()
-    return code, out, err.strip().splitlines()
+from .conftest import run_cli as run
 
 
 def assert_one_line_error(code, err, message):
