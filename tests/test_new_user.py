@@ -157,3 +157,31 @@ def test_crash_json_has_one_value_per_quantity(tmp_path):
     with (out / "crash.csv").open() as fh:
         header = next(row for row in csv.reader(fh) if row and not row[0].startswith("#"))
     assert "lumbar_load_n" not in header
+
+
+@pytest.mark.parametrize(
+    "body, message",
+    [
+        ("    return {}\n", "(line 3: return {})"),
+        ("    v = np.zeros(3)\n    v.foo = 2\n    return v[0]\n", "(line 4: v.foo = 2)"),
+    ],
+    ids=["dict", "setattr"],
+)
+def test_a_law_numba_cannot_compile_names_the_line(body, message, tmp_path, capsys):
+    law = tmp_path / "law.py"
+    law.write_text("import numpy as np\ndef force(t, rel_vel, abs_vel, stroke, p):\n" + body)
+    line = _refused([*SDOF_SWEEP, "--control", f"{law}:force"], tmp_path, capsys)
+    assert "numba cannot compile it" in line and message in line
+    assert "Failed in" not in line and "During:" not in line
+
+
+def test_mujoco_words_follow_only_a_failed_simulation(tmp_path, capsys):
+    """An instability gives one time, MuJoCo's; a validation error is not followed by a
+    MuJoCo warning that has nothing to do with it."""
+    line = _refused([*SDOF_SWEEP, "--timestep", "0.01", "--mass", "1"], tmp_path, capsys)
+    assert "MuJoCo" not in line  # refused before any step: the timestep rule
+    # an SDOF seat of 0.5 kg on the 70 N/mm spring at 10 ms steps: omega dt = 3.7, unstable
+    argv = ["sweep", "--seat", "sdof", "--frequencies", "0.5", "--mass", "0.5"]
+    line = _refused([*argv, "--timestep", "0.01"], tmp_path, capsys)
+    assert "MuJoCo warning" in line and "unstable" in line
+    assert line.count("Time =") == 1 and "t = " not in line

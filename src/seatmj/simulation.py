@@ -309,13 +309,13 @@ class Simulation:
         code = int(self.block[kernel.ERR])
         if code != kernel.ERR_OK:
             raise SimulationError(kernel.ERROR_MESSAGES.get(code, f"kernel error {code}"))
-        for i, w in enumerate(d.warning):
-            if w.number > 0:
-                name = mujoco.mjtWarning(i).name
-                raise SimulationError(  # MuJoCo's own text, with its time, follows in the CLI
-                    f"MuJoCo warning {name} in the {self.plant.name} seat's batch ending at "
-                    f"t = {self.time:.4f} s: the simulation is not trustworthy"
-                )
+        warned = [mujoco.mjtWarning(i).name for i, w in enumerate(d.warning) if w.number > 0]
+        if warned:
+            # one time, MuJoCo's: its own text (logged, and appended by the CLI) has it
+            raise SimulationError(
+                f"MuJoCo {'warnings' if len(warned) > 1 else 'warning'} {', '.join(warned)} "
+                f"in the {self.plant.name} seat: the simulation is not trustworthy"
+            )
         if not (np.all(np.isfinite(states)) and np.all(np.isfinite(log[:, :3]))):
             raise SimulationError(
                 f"the {self.plant.name} seat simulation diverged (non-finite state)"

@@ -31,7 +31,10 @@ from __future__ import annotations
 import hashlib
 import importlib.util
 import inspect
+import linecache
 import math
+import os
+import re
 import threading
 from dataclasses import dataclass
 from pathlib import Path
@@ -173,9 +176,35 @@ def _compile(fn, family: str, n: int, where: str):
 
         return user, cfunc(LAW_SIGNATURE, error_model="numpy")(adapter)
     except Exception as exc:  # numba's typing and lowering errors: one line naming it
-        lines = [s.strip() for s in str(exc).splitlines() if s.strip()]
-        detail = next((s for s in lines if not s.startswith("During:")), type(exc).__name__)
-        raise ParameterError(f"{where}: numba cannot compile it: {detail}") from None
+        reason = _numba_reason(exc, inspect.getsourcefile(fn))
+        raise ParameterError(f"{where}: numba cannot compile it: {reason}") from None
+
+
+_NUMBA_LOCATION = re.compile(r'^File "(?P<file>[^"]*)", line (?P<line>\d+)')
+
+
+def _numba_reason(exc: Exception, source_file: str | None) -> str:
+    """numba's error as one line: its reason, then the user's line and its code.
+
+    numba words it as ``Failed in ... pipeline``, the reason, ``File "...", line N:``
+    (the user's file, or seatmj's adapter), the source (often elided) and ``During:``;
+    the pipeline and ``During`` lines say nothing to a user, the line in their file
+    does (read from the file itself).
+    """
+    lines = [s.strip() for s in str(exc).splitlines() if s.strip()]
+    reason = next(
+        (t for t in lines if not t.startswith(("Failed in", "During:", "File ", "^", "<"))),
+        type(exc).__name__,
+    )
+    where = ""
+    own = os.path.realpath(source_file) if source_file else None
+    for text in lines:
+        found = _NUMBA_LOCATION.match(text)
+        if found and own and os.path.realpath(found["file"]) == own:
+            code = linecache.getline(own, int(found["line"])).strip()
+            where = f" (line {found['line']}: {code})" if code else f" (line {found['line']})"
+            break
+    return f"{reason.rstrip('. ')}{where}"
 
 
 def _trial(user, family: str, values: tuple[float, ...], where: str) -> None:
