@@ -113,15 +113,15 @@ def test_results_do_not_depend_on_the_executor(text, executors, tmp_path):
 
 
 def _assert_columns_documented(spec, table: bytes) -> None:
-    """Every results.csv column is named in the README (the study section, or the
-    crash summary's, where new summary fields go)."""
-    readme = (ROOT / "README.md").read_text()
+    """Every results.csv column is named in the docs (docs/studies.md, or the crash
+    summary's in docs/commands.md, where new summary fields go)."""
+    readme = "".join((ROOT / "docs" / n).read_text() for n in ("studies.md", "commands.md"))
     for col in table.decode().splitlines()[0].split(","):
         if col in spec.input_names:
             continue
         generic = ".".join("<i>" if part.isdigit() else part for part in col.split("."))
         generic = generic.replace(".seat_z.", ".<channel>.").replace(".base_z.", ".<channel>.")
-        assert f"`{generic}`" in readme, f"results.csv column {col} is not in the README"
+        assert f"`{generic}`" in readme, f"results.csv column {col} is not in the docs"
 
 
 def test_a_crash_case_is_the_crash_runner(tmp_path):

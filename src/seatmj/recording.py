@@ -3,7 +3,7 @@
 Nothing is logged per step: every signal is buffered in numpy by the run and
 sent here as columns (``rr.send_columns``), decimated to a documented rate.
 
-Entity paths (documented in the README) carry their unit as a suffix
+Entity paths (documented in docs/commands.md) carry their unit as a suffix
 (``_n`` newtons, ``_m`` metres, ``_m_s2`` m/s^2, ``_a`` amperes, ``_hz``);
 the channels under ``signals/channels/`` and ``sweep/point_<i>/`` are all
 absolute accelerations [m/s^2], the transmissibilities are [-]:
