@@ -72,6 +72,7 @@ from .kernel.block import (
 from .laws import REGISTRY, Law
 from .laws.base import CONSTANT_YIELD, FIELD_OFF
 from .sensors import IDEAL, SensorModel, estimate
+from .units import G
 
 FAULT_KINDS = ("power-loss", "sensor-nan", "sensor-stuck", "sensor-dropout")
 SENSORS = kernel.SENSOR_NAMES
@@ -303,7 +304,7 @@ def block_fields(timestep_s: float, controller: Law, faults=(), sensors=IDEAL) -
         block[kernel.FS_MODE] = kernel.SENSORS_REALISTIC
         block[kernel.FS_PERIOD] = period
         block[kernel.FS_ACC_SIGMA] = sensors.accel_sigma(dt)
-        bias = sensors.accel_bias_mg * 1e-3 * 9.81
+        bias = sensors.accel_bias_mg * 1e-3 * G
         block[kernel.FS_BIAS_SEAT] = block[kernel.FS_BIAS_FLOOR] = bias
         block[kernel.FS_HP] = math.exp(-2.0 * math.pi * sensors.high_pass_hz * period)
         block[kernel.FS_LP] = -math.expm1(-2.0 * math.pi * sensors.low_pass_hz * period)
