@@ -5,7 +5,10 @@ from __future__ import annotations
 import contextlib
 import copy
 import importlib
+import subprocess
+import sys
 import threading
+import zlib
 from dataclasses import dataclass, replace
 from typing import ClassVar
 
@@ -394,3 +397,47 @@ def test_floor_motion_that_is_not_the_one_asked_for_is_refused(kind, sdof_50m, m
     )
     with pytest.raises(ProofError, match="delta-v"):
         crash_run.run_crash(plant, TriangularPulse(10.0, 300.0), Passive(), MREA())
+
+
+def test_the_cached_callback_carries_every_linked_source_in_its_name():
+    """numba re-compiles a cached function when its own file changes, not when a function
+    it links in does: the callback's cache name holds a CRC of every file whose compiled
+    code it links (each module that registers as a reader of the block layout)."""
+    from pathlib import Path
+
+    from seatmj.kernel import abi
+
+    root = Path(abi.__file__).resolve().parents[1]
+    crc = 0
+    for name in abi.KERNEL_SOURCES:
+        crc = zlib.crc32((root / name).read_bytes(), crc)
+    assert abi.kernel_fingerprint() == f"{crc:08x}"
+    for module in ("kernel.step", "damper", "excitation", "biodynamic", "faults", "sensors"):
+        assert module.replace(".", "/") + ".py" in abi.KERNEL_SOURCES
+    kernel.compiled_callback()
+    assert abi._mjcb_control.__qualname__.endswith(abi.kernel_fingerprint())
+
+
+def test_a_new_process_runs_the_cached_callback_on_its_own_table():
+    """The callback is loaded from numba's cache in a new process, where the run table
+    lies at another address (resolved through its symbol): its runs still prove their
+    control ran, twice in a row (compile, then load)."""
+    script = (
+        "from seatmj import kernel\n"
+        "from seatmj.excitation import Sine\n"
+        "from seatmj.laws import FieldOff\n"
+        "from seatmj.models import SdofSeat\n"
+        "from seatmj.simulation import Simulation\n"
+        "from seatmj.kernel import abi\n"
+        "sim = Simulation(SdofSeat.for_occupant('50m').build(), Sine(1.962, 5.0), FieldOff())\n"
+        "tr = sim.step(1000)\n"
+        "assert sim.block[kernel.CALLS] == 1000 and abs(tr.floor_accel).max() > 1.9\n"
+        "print(abi._TABLE.ctypes.data)\n"
+    )
+    addresses = [
+        subprocess.run(
+            [sys.executable, "-c", script], capture_output=True, text=True, check=True
+        ).stdout.strip()
+        for _ in range(2)
+    ]
+    assert all(a.isdigit() for a in addresses)

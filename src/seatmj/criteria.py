@@ -29,8 +29,6 @@ import math
 import numpy as np
 from numba import njit
 from scipy.linalg import expm
-from scipy.optimize import brentq
-from scipy.signal import lfilter, lfilter_zi, lti
 
 from .errors import ParameterError
 from .units import LBF, G
@@ -90,8 +88,11 @@ def _foh_matrices(omega: float, zeta: float, dt: float):
     state in lsim's state-space form): ``Ad``, ``Bd0``, ``Bd1``, ``C`` (read-only;
     cached: every drop of a study has the same step)."""
 
-    sys = lti([1.0], [1.0, 2.0 * zeta * omega, omega * omega])._as_ss()
-    a_m, b_m, c_m = (np.asarray(x, dtype=float) for x in (sys.A, sys.B, sys.C))
+    # the controllable canonical form of 1 / (s^2 + 2 zeta omega s + omega^2), as
+    # scipy.signal's tf2ss (lsim's) writes it
+    a_m = np.array([[-2.0 * zeta * omega, -(omega * omega)], [1.0, 0.0]])
+    b_m = np.array([[1.0], [0.0]])
+    c_m = np.array([[0.0, 1.0]])
     n = a_m.shape[0]
     m = np.vstack(
         [
@@ -185,6 +186,8 @@ def cfc_min_sample_rate_hz(cfc: float = PULSE_CFC) -> float:
     limit = (1.0 + CFC_MAX_CUTOFF_SHIFT) * CFC_MINUS_3DB_FACTOR * cfc
     lo = 2.0 * CFC_DESIGN_FACTOR * cfc  # the pole of tan(wd T / 2)
     # the -3 dB frequency falls monotonically with the rate: bisect on it
+    from scipy.optimize import brentq  # lazy: workers start faster (performance.md)
+
     return float(brentq(lambda fs: cfc_minus_3db_hz(fs, cfc) - limit, lo * (1 + 1e-9), 1e3 * lo))
 
 
@@ -218,6 +221,8 @@ def cfc_filter(x, sample_rate_hz: float, cfc: float = PULSE_CFC) -> np.ndarray:
     b = [a0, 2.0 * a0, a0]
     a = [1.0, 2.0 * (wa * wa - 1.0) / d, (1.0 - math.sqrt(2.0) * wa + wa * wa) / d]
     # start each pass from the signal's end value at rest (J211 suggests pre-event data)
+    from scipy.signal import lfilter, lfilter_zi  # lazy: workers start faster (performance.md)
+
     zi = lfilter_zi(b, a)
     y, _ = lfilter(b, a, x, zi=zi * x[0])
     y, _ = lfilter(b, a, y[::-1], zi=zi * y[-1])

@@ -31,7 +31,6 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 from numba import njit
-from scipy.optimize import brentq
 
 from .errors import ParameterError
 from .kernel.block import DMP_FITS, DMP_MREA, LAYOUT_KEY, Slot, register_layout_reader
@@ -153,6 +152,8 @@ class MRDamper:
             return 0.0
         if residual(self.current_max) <= 0.0:
             return self.current_max
+        from scipy.optimize import brentq  # lazy: workers start faster (performance.md)
+
         return brentq(residual, 0.0, self.current_max, xtol=1e-14, rtol=1e-14)
 
 

@@ -31,7 +31,6 @@ from types import MappingProxyType
 
 import mujoco
 import numpy as np
-from scipy.optimize import brentq
 
 from .damper import V_EPS_M_PER_S
 from .errors import ParameterError
@@ -537,6 +536,8 @@ def roller_stiffness_for_pitch_mode(
     def gap(log_k: float) -> float:
         q = replace(p, roller_stiffness_n_per_m=float(np.exp(log_k)))
         return pitch_mode(seat_modes(q)).frequency_hz - target_hz
+
+    from scipy.optimize import brentq  # lazy: workers start faster (performance.md)
 
     return float(np.exp(brentq(gap, *np.log(bracket), xtol=1e-4)))
 

@@ -70,7 +70,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from scipy.stats import qmc
 
 from . import __version__, kernel
 from .crash import CrashJob, run_crash_job
@@ -212,6 +211,8 @@ class StudySpec:
         if not self.sample:
             return [{}]
         d = len(self.sample)
+        from scipy.stats import qmc  # lazy: workers start faster (performance.md)
+
         key = "rng" if "rng" in inspect.signature(qmc.LatinHypercube).parameters else "seed"
         unit = qmc.LatinHypercube(d=d, **{key: self.seed}).random(self.n)
         lows = np.array([lo for lo, _ in self.sample.values()])

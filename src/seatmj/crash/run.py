@@ -7,7 +7,6 @@ import time
 from dataclasses import asdict, dataclass
 
 import numpy as np
-from scipy.optimize import brentq
 
 from .. import laws
 from ..criteria import PULSE_CFC
@@ -151,6 +150,8 @@ def tune_cla_gain(
         return math.exp(lo)  # even a tiny gain uses less than the target
     if f_hi > 0:
         raise SeatmjError("no CLA gain up to Z = 200 /m keeps the stroke below the target")
+    from scipy.optimize import brentq  # lazy: workers start faster (performance.md)
+
     return math.exp(brentq(excess, lo, hi, xtol=1e-3))
 
 

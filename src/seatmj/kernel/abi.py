@@ -24,15 +24,18 @@ from __future__ import annotations
 
 import ctypes
 import threading
+import zlib
 from contextlib import contextmanager
+from pathlib import Path
 
+import llvmlite.binding as llvm
 import mujoco
 import numpy as np
 from numba import carray, cfunc, types
 
 from ..errors import CallbackError
 from .block import FAULT_BLOCK_SIZE, HEADER_SIZE, MAGIC_VALUE, Slot, refresh_stale_caches
-from .intrinsics import as_f64_ptr, as_i64_ptr, pointer_value
+from .intrinsics import RUN_TABLE_SYMBOL, as_f64_ptr, pointer_value, run_table
 from .step import control_step
 
 # --- the run table ------------------------------------------------------------------
@@ -130,10 +133,41 @@ def registered_runs() -> int:
 
 _CFUNC = None
 _BUILD_LOCK = threading.Lock()
+_TABLE_SIZE = _TABLE.size
+llvm.add_symbol(RUN_TABLE_SYMBOL, int(_TABLE.ctypes.data))  # the table, for compiled code
+
+KERNEL_SOURCES = (
+    "kernel/abi.py",
+    "kernel/block.py",
+    "kernel/intrinsics.py",
+    "kernel/step.py",
+    "biodynamic.py",
+    "damper.py",
+    "excitation.py",
+    "faults.py",
+    "sensors.py",
+)
+"""The files whose compiled code the callback holds (the laws are called through their
+own callbacks' addresses, not linked in)."""
+
+
+def kernel_fingerprint() -> str:
+    """A CRC of :data:`KERNEL_SOURCES`' text: part of the cached callback's name.
+
+    numba invalidates a cached function when its own file changes, not when a function
+    it links in (the control step, the damper, ...) or a constant it imports (the block
+    layout) does: with the fingerprint in its name a changed kernel is compiled afresh.
+    """
+    root = Path(__file__).resolve().parents[1]
+    crc = 0
+    for name in KERNEL_SOURCES:
+        crc = zlib.crc32((root / name).read_bytes(), crc)
+    return f"{crc:08x}"
 
 
 def compiled_callback():
-    """The compiled ``mjcb_control`` (a ctypes function pointer), built once per process."""
+    """The compiled ``mjcb_control`` (a ctypes function pointer), built once per process
+    (numba's cache: ~1 s saved in every process after the first)."""
     with _BUILD_LOCK:
         if _CFUNC is None:
             refresh_stale_caches()
@@ -141,43 +175,45 @@ def compiled_callback():
     return _CFUNC
 
 
+def _mjcb_control(m_ptr, d_ptr):
+    """The callback: find this ``mjData``'s row, run the control step on its arrays."""
+    table = carray(run_table(), (_TABLE_SIZE,))
+    key = pointer_value(d_ptr)
+    used = table[0]
+    row = -1
+    for i in range(used):
+        if table[1 + i * ROW_WIDTH + ROW_DATA] == key:
+            row = 1 + i * ROW_WIDTH
+            break
+    if row < 0:
+        return  # not a seatmj run: leave this mjData alone (and count nothing)
+    block_ptr = as_f64_ptr(table[row + ROW_BLOCK])
+    head = carray(block_ptr, (HEADER_SIZE,))
+    if head[Slot.MAGIC] != MAGIC_VALUE:
+        return
+    nq, nv = int(head[Slot.NQ]), int(head[Slot.NV])
+    nu, nbody = int(head[Slot.NU]), int(head[Slot.NBODY])
+    ud = carray(block_ptr, (HEADER_SIZE + max(nbody, nv) + FAULT_BLOCK_SIZE,))
+    t = ud[Slot.CLOCK]
+    control_step(
+        t,
+        carray(as_f64_ptr(table[row + ROW_QPOS]), (nq,)),
+        carray(as_f64_ptr(table[row + ROW_QVEL]), (nv,)),
+        carray(as_f64_ptr(table[row + ROW_CTRL]), (nu,)),
+        carray(as_f64_ptr(table[row + ROW_QFRC]), (nv,)),
+        carray(as_f64_ptr(table[row + ROW_XFRC]), (6 * nbody,)),
+        ud,
+        carray(as_f64_ptr(table[row + ROW_QFC]), (nv,)),
+    )
+    ud[Slot.CLOCK] = t + ud[Slot.DT]
+    ud[Slot.CALLS] += 1.0
+
+
 def _build_cfunc() -> None:
     global _CFUNC
-    table_address = int(_TABLE.ctypes.data)  # a module-level array: lives as long as the process
-    table_size = _TABLE.size
-
-    @cfunc(types.void(types.voidptr, types.voidptr), error_model="numpy")
-    def _mjcb_control(m_ptr, d_ptr):
-        table = carray(as_i64_ptr(table_address), (table_size,))
-        key = pointer_value(d_ptr)
-        used = table[0]
-        row = -1
-        for i in range(used):
-            if table[1 + i * ROW_WIDTH + ROW_DATA] == key:
-                row = 1 + i * ROW_WIDTH
-                break
-        if row < 0:
-            return  # not a seatmj run: leave this mjData alone (and count nothing)
-        block_ptr = as_f64_ptr(table[row + ROW_BLOCK])
-        head = carray(block_ptr, (HEADER_SIZE,))
-        if head[Slot.MAGIC] != MAGIC_VALUE:
-            return
-        nq, nv = int(head[Slot.NQ]), int(head[Slot.NV])
-        nu, nbody = int(head[Slot.NU]), int(head[Slot.NBODY])
-        ud = carray(block_ptr, (HEADER_SIZE + max(nbody, nv) + FAULT_BLOCK_SIZE,))
-        t = ud[Slot.CLOCK]
-        control_step(
-            t,
-            carray(as_f64_ptr(table[row + ROW_QPOS]), (nq,)),
-            carray(as_f64_ptr(table[row + ROW_QVEL]), (nv,)),
-            carray(as_f64_ptr(table[row + ROW_CTRL]), (nu,)),
-            carray(as_f64_ptr(table[row + ROW_QFRC]), (nv,)),
-            carray(as_f64_ptr(table[row + ROW_XFRC]), (6 * nbody,)),
-            ud,
-            carray(as_f64_ptr(table[row + ROW_QFC]), (nv,)),
-        )
-        ud[Slot.CLOCK] = t + ud[Slot.DT]
-        ud[Slot.CALLS] += 1.0
-
+    _mjcb_control.__qualname__ = f"_mjcb_control_{kernel_fingerprint()}"  # the cache's name
+    compiled = cfunc(types.void(types.voidptr, types.voidptr), cache=True, error_model="numpy")(
+        _mjcb_control
+    )
     pointer_type = ctypes.CFUNCTYPE(None, ctypes.c_void_p, ctypes.c_void_p)
-    _CFUNC = ctypes.cast(_mjcb_control.address, pointer_type)
+    _CFUNC = ctypes.cast(compiled.address, pointer_type)

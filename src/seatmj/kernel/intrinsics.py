@@ -18,13 +18,24 @@ def as_f64_ptr(typingctx, address):
     return sig, codegen
 
 
+RUN_TABLE_SYMBOL = "seatmj_run_table"
+"""The run table's symbol: :mod:`seatmj.kernel.abi` registers the table's address under
+it (``llvmlite.binding.add_symbol``), so compiled code finds the table of the process it
+runs in, and the callback can be cached (no address compiled in)."""
+
+
 @intrinsic
-def as_i64_ptr(typingctx, address):
-    """Reinterpret an integer address as an ``int64_t*`` (LLVM inttoptr)."""
-    sig = types.CPointer(types.int64)(types.int64)
+def run_table(typingctx):
+    """The run table's ``int64_t*`` (an external global, resolved when the code is linked)."""
+    sig = types.CPointer(types.int64)()
 
     def codegen(context, builder, signature, args):
-        return builder.inttoptr(args[0], context.get_value_type(signature.return_type))
+        module = builder.module
+        table = module.globals.get(RUN_TABLE_SYMBOL)
+        if table is None:
+            table = ir.GlobalVariable(module, ir.IntType(64), name=RUN_TABLE_SYMBOL)
+            table.linkage = "external"
+        return builder.bitcast(table, ir.IntType(64).as_pointer())
 
     return sig, codegen
 
