@@ -25,16 +25,16 @@ from seatmj import cli, study
 ROOT = Path(__file__).resolve().parents[1]
 ENV = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
 
-# six drops of a few tenths of a second each (after each worker's first): the workers are
-# still busy when the first case file appears
+# twelve drops of about 0.1 s each (a worker starts in under a second): the workers are
+# still busy when the first case file appears, with half a second or more to spare
 SLOW_TOML = """
 kind = "crash"
 [base]
 control = "stroke-target"
 pulse = "medium"
 [grid]
-occupant = ["5f", "95m"]
-mrea_cp_n_s_per_mm = [0.5, 1.5, 2.5]
+occupant = ["5f", "50m", "95m"]
+mrea_cp_n_s_per_mm = [0.5, 1.0, 1.5, 2.5]
 """
 
 FAST_TOML = """
@@ -255,7 +255,7 @@ def test_ctrl_c_gives_one_line(when, tmp_path):
     assert "run the same command again to resume" in lines[0]
     done = len(list((out / "cases").glob("*.json")))
     if when == "running":
-        assert f"{done} of 6 cases finished, kept in {out / 'cases'}" in lines[0]
+        assert f"{done} of 12 cases finished, kept in {out / 'cases'}" in lines[0]
     else:
         assert done == 0 and "none of the 2 cases was finished" in lines[0]
     assert not (out / "results.csv").exists() and not (out / "study.json").exists()
