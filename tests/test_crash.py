@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
+from seatmj import cli
 from seatmj.crash import (
     PULSES,
     CrashJob,
@@ -26,10 +27,19 @@ from seatmj.crash import (
     sh60_crash_plant,
     stroke_target_for,
 )
-from seatmj.damper import MREA
+from seatmj.damper import MREA, MRDamper
 from seatmj.errors import ParameterError
 from seatmj.excitation import TabulatedPulse, TriangularPulse
-from seatmj.laws import Cla, ConstantYield, Passive, StrokeTarget, Vlea, Vpea, stroke_target
+from seatmj.laws import (
+    Cla,
+    ConstantYield,
+    FieldOff,
+    Passive,
+    StrokeTarget,
+    Vlea,
+    Vpea,
+    stroke_target,
+)
 from seatmj.units import G
 
 from .crash_reference import biodynamic_reference
@@ -935,3 +945,25 @@ def test_every_law_that_asks_for_a_load_gets_a_tracking_error(tmp_path):
             )
     # the laws that ask for a load: not passive (0 N), not constant yield (sets the yield)
     assert tracked == {"vlea", "vpea", "cla", "stroke-target", f"{user}:load"}
+
+
+def test_a_pulse_table_is_applied_as_tabulated_to_its_ends(tmp_path):
+    """A record that starts and ends away from zero (a 30 ms ramp down from 20 g): the
+    kernel applies the table's own values at its ends, as ``TabulatedPulse.acceleration``
+    (np.interp) gives them, so the drop proves its floor motion and runs (it was 0.67 %
+    short of the pulse's delta-v with the first sample dropped)."""
+    path = tmp_path / "ramp.csv"
+    t = np.arange(0.0, 0.0305, 1e-3)
+    path.write_text(
+        "time_s,accel_g\n" + "".join(f"{x:.4f},{20.0 * (1 - x / 0.03):.6f}\n" for x in t)
+    )
+    out = tmp_path / "o"
+    argv = ["crash", "--seat", "retrofit", "--pulse-file", str(path), "--pulse-cfc", "none"]
+    assert cli.main([*argv, "--out", str(out), "--quiet"]) == 0
+    pulse = pulse_from_csv(path, 2e-4, cfc=None)
+    plant = sh60_crash_plant("retrofit", "50m")
+    result = run_crash(plant, pulse, FieldOff(), MRDamper())
+    tr = result.trace
+    np.testing.assert_allclose(
+        tr.floor_accel, pulse.acceleration(tr.time), rtol=0, atol=1e-9 * pulse.peak
+    )

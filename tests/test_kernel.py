@@ -279,7 +279,7 @@ def test_fast_path_matches_reference_on_the_retrofit_seat(law):
     "module", ["kernel.step", "damper", "excitation", "biodynamic", "faults", "sensors"]
 )
 def test_compiled_slot_readers_carry_the_layout_key(module):
-    """Each module whose compiled code reads userdata slots carries the layout's key in
+    """Each module whose compiled code reads run-block slots carries the layout's key in
     its numba cache (numba does not invalidate a cache when an imported constant
     changes): the key its compiled code returns is today's."""
     mod = importlib.import_module(f"seatmj.{module}")
@@ -401,19 +401,20 @@ def test_floor_motion_that_is_not_the_one_asked_for_is_refused(kind, sdof_50m, m
 
 def test_the_cached_callback_carries_every_linked_source_in_its_name():
     """numba re-compiles a cached function when its own file changes, not when a function
-    it links in does: the callback's cache name holds a CRC of every file whose compiled
-    code it links (each module that registers as a reader of the block layout)."""
+    it links in does: the layout key (compiled into every slot reader, so a changed
+    kernel flushes their caches) and the callback's cache name hold a CRC of the layout
+    and of every file whose compiled code the callback links."""
     from pathlib import Path
 
     from seatmj.kernel import abi
 
     root = Path(abi.__file__).resolve().parents[1]
-    crc = 0
-    for name in abi.KERNEL_SOURCES:
+    crc = zlib.crc32(repr((block.FIELDS, block.FAULT_FIELDS)).encode())
+    for name in block.KERNEL_SOURCES:
         crc = zlib.crc32((root / name).read_bytes(), crc)
-    assert abi.kernel_fingerprint() == f"{crc:08x}"
+    assert block.LAYOUT_KEY == crc and abi.kernel_fingerprint() == f"{crc:08x}"
     for module in ("kernel.step", "damper", "excitation", "biodynamic", "faults", "sensors"):
-        assert module.replace(".", "/") + ".py" in abi.KERNEL_SOURCES
+        assert module.replace(".", "/") + ".py" in block.KERNEL_SOURCES
     kernel.compiled_callback()
     assert abi._mjcb_control.__qualname__.endswith(abi.kernel_fingerprint())
 

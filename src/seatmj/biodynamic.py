@@ -2,7 +2,7 @@
 seat-pelvis interface force, and its forces compiled for the kernel's step.
 
 :class:`BiodynamicOccupant` holds the occupant model's parameters and writes them
-into the run's userdata (the ``BIO*`` fields of :mod:`seatmj.kernel.block`);
+into the run's block (the ``BIO*`` fields of :mod:`seatmj.kernel.block`);
 :func:`biodynamic_forces` applies the elements' forces between seat (piston dof)
 and pelvis, torso, viscera and head every step and returns the lumbar load;
 :func:`interface_force_n` is the readable seat-pelvis element for the results.

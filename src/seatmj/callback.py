@@ -5,7 +5,7 @@
 
 * restores whatever callback was there before, even when the run raises;
 * lets several runs in threads share the *compiled* kernel (it keeps every
-  run's parameters in that run's own ``mjData.userdata``), counting them;
+  run's parameters in that run's own block, :mod:`seatmj.kernel.block`), counting them;
 * refuses to install a different callback while another run holds one, so
   two simulations can never share a controller by accident.
 """

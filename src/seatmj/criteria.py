@@ -164,6 +164,7 @@ def cfc_minus_3db_hz(sample_rate_hz: float, cfc: float = PULSE_CFC) -> float:
     return math.atan(k * math.tan(half)) * sample_rate_hz / math.pi
 
 
+@functools.lru_cache(maxsize=32)
 def cfc_min_sample_rate_hz(cfc: float = PULSE_CFC) -> float:
     """The lowest sampling rate [Hz] :func:`cfc_filter` accepts for ``cfc``: 604 Hz for
     CFC 60 (10.06 CFC, 6.04 times the -3 dB frequency).

@@ -240,7 +240,7 @@ class MREA:
         return min(max(fy, 0.0), self.fy_max_n)
 
 
-# --- the compiled damper (the kernel's step calls it; read from userdata) ------------
+# --- the compiled damper (the kernel's step calls it; read from the run block) ------------
 
 
 @njit(cache=True, error_model="numpy")

@@ -721,11 +721,12 @@ def floor_motion(ud, t):
         n = int(ud[Slot.EXC_P + 1])
         table = carray(as_f64_ptr(np.int64(ud[Slot.EXC_P])), (2 * n,))
         x = (t - ud[Slot.EXC_P + 2]) / ud[Slot.EXC_P + 3]
-        if x <= 0.0:
+        # as TabulatedPulse.acceleration (np.interp): the table's own values at its ends
+        if x < 0.0:
             return 0.0, table[1]
-        i = int(x)
-        if i >= n - 1:
+        if x > n - 1:
             return 0.0, table[2 * n - 1]
+        i = min(int(x), n - 2)
         w = x - i
         return (
             (1.0 - w) * table[2 * i] + w * table[2 * i + 2],

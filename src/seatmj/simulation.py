@@ -29,7 +29,7 @@ from .callback import installed
 from .damper import MRDamper
 from .errors import ParameterError, ProofError, SimulationError
 from .excitation import NoExcitation
-from .faults import check_applicable, fault_report
+from .faults import check_applicable, check_faults, fault_report
 from .faults import encode as fault_encode
 from .laws import Controller, FieldOff
 from .models import Plant
@@ -75,14 +75,14 @@ def with_coulomb_friction(model: mujoco.MjModel, dof: int, friction_n: float) ->
 
 FLOOR_PROOF_RTOL = 5e-3
 """How far the floor motion a run applied (the kernel's logged ``a0``) may be from what
-was asked before the run is refused: a sine's measured amplitude from its drive, a
-crash pulse's velocity change from the pulse's.  Both agree to ~1e-9 when the kernel
-runs (whole-period DFT; the pulse's own step sum): 0.5 % is a proof, not a tolerance
-on the physics."""
+was asked, measured the same way on the same steps, before the run is refused: a sine's
+amplitude (the same single-bin DFT of the excitation's own samples), a crash pulse's
+velocity change (the same step sum).  They agree to rounding when the kernel runs:
+0.5 % is a proof that it applied the excitation, not a tolerance on the physics."""
 
 
 def check_floor_motion(applied: float, asked: float, what: str) -> None:
-    """Raise :class:`SimulationError` unless ``applied`` is within ``FLOOR_PROOF_RTOL``
+    """Raise :class:`ProofError` unless ``applied`` is within ``FLOOR_PROOF_RTOL``
     of ``asked`` (the floor motion a run applied against the one it was given)."""
     if not abs(applied - asked) <= FLOOR_PROOF_RTOL * abs(asked):
         raise ProofError(
@@ -189,6 +189,7 @@ class Simulation:
             plant.block_extra,
         )
         self.faults = tuple(faults)
+        check_faults(self.faults)
         check_applicable(self.faults, self.controller, plant.ports.damper_actuator >= 0)
         self.sensors = sensors if sensors is not None else IDEAL
         fault_encode(self.model, self.block, self.controller, self.faults, self.sensors)
@@ -223,7 +224,7 @@ class Simulation:
 
     def fault_report(self) -> dict:
         """Faults and fallbacks so far, with their times (seatmj.faults.fault_report)."""
-        return fault_report(self.model, self.block, self.faults)
+        return fault_report(self.model, self.block, self.faults, self.controller)
 
     @property
     def time(self) -> float:

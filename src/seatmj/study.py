@@ -368,21 +368,27 @@ def _bounded(cache: dict) -> dict:
     return cache
 
 
-def flatten(obj, prefix: str = "") -> dict:
+RECORD_LISTS = ("faults", "fallbacks")
+"""A crash's lists of records: one ``results.csv`` column each, empty or not."""
+
+
+def flatten(obj, prefix: str = "", keep: tuple[str, ...] = RECORD_LISTS) -> dict:
     """Nested dicts and lists as one level of dotted names (``pulse.peak_g``, ``x.0``).
 
-    A list of records (dicts, e.g. a crash's ``faults`` and ``fallbacks``), empty or
-    not, stays one value (a JSON list in ``results.csv``): its column is always there.
+    A list of records (dicts, e.g. a crash's ``faults`` and ``fallbacks``) stays one
+    value (a JSON list in ``results.csv``); ``keep`` names lists that stay one value
+    even when empty (so their column is always there).
     """
     out = {}
-    if isinstance(obj, (list, tuple)) and all(isinstance(v, dict) for v in obj) and prefix:
+    records = isinstance(obj, (list, tuple)) and all(isinstance(v, dict) for v in obj)
+    if records and prefix and (obj or prefix[:-1] in keep):
         out[prefix[:-1]] = list(obj)
     elif isinstance(obj, dict):
         for k, v in obj.items():
-            out.update(flatten(v, f"{prefix}{k}."))
+            out.update(flatten(v, f"{prefix}{k}.", keep))
     elif isinstance(obj, (list, tuple)) or type(obj).__name__ == "ndarray":
         for i, v in enumerate(list(obj)):
-            out.update(flatten(v, f"{prefix}{i}."))
+            out.update(flatten(v, f"{prefix}{i}.", keep))
     else:
         out[prefix[:-1]] = obj
     return out

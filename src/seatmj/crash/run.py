@@ -14,7 +14,7 @@ from ..damper import MREA, MRDamper
 from ..defaults import CRASH_LAG_MS, OCCUPANT
 from ..errors import ParameterError, SeatmjError
 from ..excitation import TriangularPulse
-from ..faults import check_applicable, check_faults, fault_report
+from ..faults import check_applicable, check_faults
 from ..laws import CRASH, VIBRATION, Cla, Controller, FieldOff, names
 from ..models import Plant
 from ..occupants import CUSHION_N_PER_M, CUSHION_N_S_PER_M, get_occupant
@@ -55,6 +55,9 @@ def run_crash(
     :meth:`seatmj.laws.Law.safe_state`).
     """
     sim = Simulation(plant, pulse, controller, damper, faults=faults, sensors=sensors)
+    # a fault after the longest the drop can run acts on nothing (refused before it runs)
+    longest = pulse.end_time + max_extra_s
+    check_applicable(sim.faults, controller, plant.ports.damper_actuator >= 0, longest)
     m = plant.model
     dt = m.opt.timestep
     chunk = max(1, round(0.01 / dt))
@@ -75,10 +78,14 @@ def run_crash(
     # a fault after the drop has ended acted on nothing: the drop's end is known only now
     check_applicable(sim.faults, controller, plant.ports.damper_actuator >= 0, sim.time)
     trace = _concat(traces)
-    # the velocity change the kernel applied (a0 held over each step) against the pulse's
-    check_floor_motion(float(np.sum(trace.floor_accel)) * dt, pulse.sink_rate, "delta-v, m/s")
+    # the velocity change the kernel applied (a0 held over each step) against the pulse's,
+    # summed over the same steps
+    asked = np.asarray(pulse.acceleration(trace.time), dtype=float)
+    check_floor_motion(
+        float(np.sum(trace.floor_accel)) * dt, float(np.sum(asked)) * dt, "delta-v, m/s"
+    )
     series = crash_series(plant, trace)
-    report = fault_report(sim.model, sim.block, sim.faults, controller)
+    report = sim.fault_report()
     summary = summarize(plant, series, controller, pulse, trace).with_faults(report)
     stats = {
         "steps": sim.steps,

@@ -24,9 +24,7 @@ from __future__ import annotations
 
 import ctypes
 import threading
-import zlib
 from contextlib import contextmanager
-from pathlib import Path
 
 import llvmlite.binding as llvm
 import mujoco
@@ -34,7 +32,14 @@ import numpy as np
 from numba import carray, cfunc, types
 
 from ..errors import CallbackError
-from .block import FAULT_BLOCK_SIZE, HEADER_SIZE, MAGIC_VALUE, Slot, refresh_stale_caches
+from .block import (
+    FAULT_BLOCK_SIZE,
+    HEADER_SIZE,
+    LAYOUT_KEY,
+    MAGIC_VALUE,
+    Slot,
+    refresh_stale_caches,
+)
 from .intrinsics import RUN_TABLE_SYMBOL, as_f64_ptr, pointer_value, run_table
 from .step import control_step
 
@@ -44,9 +49,11 @@ MAX_RUNS = 256
 """Runs that can step at once in one process (threads of a sweep, a study's runs)."""
 
 # one row per run: the mjData address (0: free), then the array and block addresses
-ROW_FIELDS = ("DATA", "QPOS", "QVEL", "CTRL", "QFRC_APPLIED", "XFRC_APPLIED", "QFRC_CONSTRAINT")
-ROW_DATA, ROW_QPOS, ROW_QVEL, ROW_CTRL, ROW_QFRC, ROW_XFRC, ROW_QFC, ROW_BLOCK = range(8)
-ROW_WIDTH = 8
+ROW_FIELDS = ("DATA", "QPOS", "QVEL", "CTRL", "QFRC", "XFRC", "QFC", "BLOCK")
+ROW_DATA, ROW_QPOS, ROW_QVEL, ROW_CTRL, ROW_QFRC, ROW_XFRC, ROW_QFC, ROW_BLOCK = range(
+    len(ROW_FIELDS)
+)
+ROW_WIDTH = len(ROW_FIELDS)
 
 # word 0 of the table: rows in use are all below this index (the callback scans no further)
 _TABLE = np.zeros(1 + MAX_RUNS * ROW_WIDTH, dtype=np.int64)
@@ -136,33 +143,11 @@ _BUILD_LOCK = threading.Lock()
 _TABLE_SIZE = _TABLE.size
 llvm.add_symbol(RUN_TABLE_SYMBOL, int(_TABLE.ctypes.data))  # the table, for compiled code
 
-KERNEL_SOURCES = (
-    "kernel/abi.py",
-    "kernel/block.py",
-    "kernel/intrinsics.py",
-    "kernel/step.py",
-    "biodynamic.py",
-    "damper.py",
-    "excitation.py",
-    "faults.py",
-    "sensors.py",
-)
-"""The files whose compiled code the callback holds (the laws are called through their
-own callbacks' addresses, not linked in)."""
-
 
 def kernel_fingerprint() -> str:
-    """A CRC of :data:`KERNEL_SOURCES`' text: part of the cached callback's name.
-
-    numba invalidates a cached function when its own file changes, not when a function
-    it links in (the control step, the damper, ...) or a constant it imports (the block
-    layout) does: with the fingerprint in its name a changed kernel is compiled afresh.
-    """
-    root = Path(__file__).resolve().parents[1]
-    crc = 0
-    for name in KERNEL_SOURCES:
-        crc = zlib.crc32((root / name).read_bytes(), crc)
-    return f"{crc:08x}"
+    """:data:`~seatmj.kernel.block.LAYOUT_KEY` (the layout and every kernel source) as
+    hex: part of the cached callback's name, so a changed kernel is compiled afresh."""
+    return f"{LAYOUT_KEY:08x}"
 
 
 def compiled_callback():

@@ -19,6 +19,7 @@ from __future__ import annotations
 import threading
 import zlib
 from enum import IntEnum
+from pathlib import Path
 
 LAW_MAX_PARAMS = 32
 """Largest parameter block of a law (its parameters and any state it keeps)."""
@@ -234,8 +235,37 @@ def block_size(nbody: int, nv: int) -> int:
     return fault_base(nbody, nv) + FAULT_BLOCK_SIZE
 
 
-LAYOUT_KEY = zlib.crc32(repr((FIELDS, FAULT_FIELDS)).encode())
-"""A fingerprint of the layout, compiled into every module that reads the slots."""
+KERNEL_SOURCES = (
+    "kernel/abi.py",
+    "kernel/block.py",
+    "kernel/intrinsics.py",
+    "kernel/step.py",
+    "biodynamic.py",
+    "damper.py",
+    "excitation.py",
+    "faults.py",
+    "sensors.py",
+)
+"""The files whose compiled code the control callback links (the laws are called through
+their own callbacks' addresses, not linked in)."""
+
+
+def _kernel_key() -> int:
+    root = Path(__file__).resolve().parents[1]
+    crc = zlib.crc32(repr((FIELDS, FAULT_FIELDS)).encode())
+    for name in KERNEL_SOURCES:
+        crc = zlib.crc32((root / name).read_bytes(), crc)
+    return crc
+
+
+LAYOUT_KEY = _kernel_key()
+"""A fingerprint of the layout and of every kernel source (:data:`KERNEL_SOURCES`),
+compiled into every module that reads the slots and into the cached callback's name.
+
+numba re-compiles a cached function when *its own* file changes, not when a function it
+links in (the control step links the damper, the faults, ...) or a constant it imports
+(the layout) does: with this key, any change to the kernel flushes every registered
+module's cache (:func:`refresh_stale_caches`) and renames the callback's."""
 
 
 _PENDING: list = []
@@ -246,7 +276,7 @@ def register_layout_reader(namespace: dict, compiled_key) -> None:
     """Register a module whose compiled code reads these slots (checked before use).
 
     numba invalidates a cached function when *its own* file changes, not when a
-    constant it imports does.  Such a module defines ``compiled_key`` (an
+    constant it imports or a function it links does.  Such a module defines ``compiled_key`` (an
     ``njit(cache=True)`` function returning :data:`LAYOUT_KEY`) and registers it
     at import; :func:`refresh_stale_caches` (run when the callback is built and
     when a run is encoded) recompiles every module cached for another layout.
@@ -256,11 +286,12 @@ def register_layout_reader(namespace: dict, compiled_key) -> None:
 
 
 def refresh_stale_caches() -> None:
-    """Check the registered modules once; drop the numba cache of a stale one."""
+    """Check the registered modules once; drop the numba cache of a stale one (under the
+    lock: a thread that builds the callback meanwhile waits for every flush)."""
     with _PENDING_LOCK:
-        pending, _PENDING[:] = list(_PENDING), []
-    for namespace, compiled_key in pending:
-        refresh_stale_cache(namespace, compiled_key)
+        for namespace, compiled_key in _PENDING:
+            refresh_stale_cache(namespace, compiled_key)
+        _PENDING.clear()
 
 
 def refresh_stale_cache(namespace: dict, compiled_key) -> None:

@@ -1,6 +1,6 @@
 """The control step: floor excitation, control law and damper, once per ``mj_step``.
 
-Each call, at time ``t``, on the arrays of one ``mjData`` and its userdata
+Each call, at time ``t``, on the arrays of one ``mjData`` and its run block
 (:mod:`seatmj.kernel.block`), the step
 
 1. evaluates the floor acceleration ``a0(t)`` and velocity ``v0(t)``
@@ -12,7 +12,7 @@ Each call, at time ``t``, on the arrays of one ``mjData`` and its userdata
    accelerating frame is a uniform field, like gravity) and per-``MjData``;
 3. samples the law's measured inputs, faults applied (:mod:`seatmj.faults`,
    :mod:`seatmj.sensors`), and calls the run's law through the function
-   pointer in its userdata (:mod:`seatmj.laws`): a law whose input is
+   pointer in its block (:mod:`seatmj.laws`): a law whose input is
    non-finite, stale or stuck falls back to its safe state instead;
 4. applies the first-order lag to a desired force, turns it into a current
    (semi-active limits included, :mod:`seatmj.damper`) and writes the damper

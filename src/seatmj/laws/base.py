@@ -11,11 +11,11 @@ joint); ``abs_vel`` the seat's absolute vertical velocity [m/s]; ``floor_vel``,
 ``floor_accel`` the floor's absolute vertical velocity [m/s] and acceleration
 [m/s^2], up positive.  ``p`` holds the law's parameters (then any state it
 keeps), indexed ``p[0]``, ``p[1]``, ... only: the kernel passes a pointer into
-the run's ``mjData.userdata``, the tests a numpy array.
+the run's block (:mod:`seatmj.kernel.block`), the tests a numpy array.
 
 :func:`compiled_law` compiles the function twice from the same source, both
 cached by numba: ``njit`` (``law.py_func`` is the plain-Python original) and a
-C callback (``cfunc``) whose address the kernel stores in the run's userdata
+C callback (``cfunc``) whose address the kernel stores in the run's block
 and calls through a function pointer.  The kernel's control step therefore does
 not depend on the set of laws: a new law, or a user's own
 (:mod:`seatmj.laws.custom`), needs no kernel change and no kernel recompile.
