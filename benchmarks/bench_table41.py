@@ -21,10 +21,16 @@ runs the whole table), on the current SH-60 model, once per variant
 * ``main-rule``: main's rule at the model's 0.2 ms step (the step's share);
 * ``fast-linear``: ``FAST_LINEAR_SETTINGS`` at the model's step;
 * ``new-continue``: the defaults, each frequency continuing from the previous
-  one's state (``start="previous"``, a shaker's stepped sine).
+  one's state (``start="previous"``, a shaker's stepped sine);
+* ``new-linear``: the defaults, each frequency starting from the linearized
+  seat's steady state at the drive frequency (``start="linear"``, issue 22;
+  opt-in: ``replace(vibration_study.TABLE_SETTINGS, start="linear")``).
 
 Printed: each in reference workloads, its ratio to the first, the Table 4.1
-entries and their differences from the first in points.
+entries and their differences from the first in points, and per configuration
+the largest |T| difference from the first over every swept point and channel
+(in units of the sweep's tolerance ``rtol |T| + atol``) and the simulated
+seconds per point (median, max) of both.
 
 Thread scaling: one retrofit skyhook sweep (50m, 0.2 g, 9 points of the
 grid) with 1 and with 2 threads, repeated ``--repeats`` times interleaved;
@@ -33,6 +39,7 @@ processes each running the reference workload (how many cores the shared
 machine gives this run: the bound of any thread scaling).
 
     python benchmarks/bench_table41.py [--conditions 50m_0.2g] [--repeats 3]
+    python benchmarks/bench_table41.py --conditions all --variants new,new-linear --repeats 0
 """
 
 from __future__ import annotations
@@ -72,6 +79,7 @@ VARIANTS = {
     "main-rule": (MAIN_SETTINGS, None),
     "fast-linear": (FAST_LINEAR_SETTINGS, None),
     "new-continue": (replace(SweepSettings(), start="previous"), None),
+    "new-linear": (replace(SweepSettings(), start="linear"), None),
 }
 
 
@@ -105,6 +113,44 @@ def where_time_goes(results) -> list[str]:
                 f"({steps * dt / n:5.2f} s simulated per point), "
                 f"stepping {stepping:5.1f} thread-s ({1e6 * stepping / steps:5.1f} us/step)"
             )
+    return lines
+
+
+def sweep_differences(base, other, settings) -> list[str]:
+    """Per condition and configuration: the largest |T| difference of ``other`` from
+    ``base`` over the points both swept (every channel), in units of the sweep
+    tolerance, and both variants' simulated seconds per point (median, max); last,
+    the simulated time saved per point over every point both swept."""
+    lines = []
+    saved = []
+    for c, res in base.items():
+        for name, sw in res.sweeps.items():
+            ow = other[c].sweeps[name]
+            worst, where = 0.0, ""
+            for i, f in enumerate(sw.frequency_hz):
+                j = int(abs(ow.frequency_hz - f).argmin())
+                if abs(ow.frequency_hz[j] - f) > 1e-9 * f:
+                    continue
+                saved.append(sw.points[i].settle_time_s - ow.points[j].settle_time_s)
+                for ch, t in sw.transmissibility.items():
+                    a, b = float(t[i]), float(ow.transmissibility[ch][j])
+                    ratio = abs(b - a) / (settings.rtol * abs(a) + settings.atol)
+                    if ratio > worst:
+                        worst, where = ratio, f"{ch} at {f:.3g} Hz: {a:.4f} -> {b:.4f}"
+            ta = [p.settle_time_s for p in sw.points]
+            tb = [p.settle_time_s for p in ow.points]
+            lines.append(
+                f"    {c:16s} {name:14s} largest |T| difference {worst:5.2f} tolerances "
+                f"({where}); settle time per point median {statistics.median(ta):5.2f} -> "
+                f"{statistics.median(tb):5.2f} s, max {max(ta):5.2f} -> {max(tb):5.2f} s"
+            )
+    if saved:
+        lines.append(
+            f"    simulated settling time saved per point ({len(saved)} points both swept): "
+            f"median {statistics.median(saved):.2f} s, mean {statistics.mean(saved):.2f} s, "
+            f"max {max(saved):.2f} s, min {min(saved):.2f} s; "
+            f"{sum(x > 0 for x in saved)} points sooner, {sum(x < 0 for x in saved)} later"
+        )
     return lines
 
 
@@ -144,7 +190,9 @@ def scaling_sweep(workers: int) -> float:
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--conditions", default=vs.CALIBRATION_CONDITION, help="comma list or 'all'")
-    ap.add_argument("--repeats", type=int, default=3, help="thread-scaling repeats")
+    ap.add_argument(
+        "--repeats", type=int, default=3, help="thread-scaling repeats (0: no thread scaling)"
+    )
     ap.add_argument("--skip-table", action="store_true", help="thread scaling only")
     ap.add_argument(
         "--variants",
@@ -226,6 +274,11 @@ def main() -> int:
             print(
                 f"  {label} vs {base}: largest entry difference {worst:.3f} points (tolerance 0.5)"
             )
+            print(f"  {label} vs {base}, every swept point (sweep tolerance rtol |T| + atol):")
+            print("\n".join(sweep_differences(runs[base][2], runs[label][2], SweepSettings())))
+    if not scaling:
+        print(f"load average at the end: {os.getloadavg()[0]:.1f}")
+        return 0
     ratios = [one[0] / two[0] for one, two in scaling]
     print(
         "\nthread scaling, retrofit skyhook sweep (9 points, default settings), wall 1 / 2 threads: "

@@ -61,6 +61,12 @@ from .errors import ParameterError
 from .excitation import Sine
 from .kernel import LOG_WIDTH
 from .laws import Controller
+from .linear_start import (
+    LIFT_OFF_RATIO,
+    contact_load_ratio,
+    forced_linearization,
+    linear_steady_state,
+)
 from .metrics import single_bin_dft
 from .models import Plant
 from .published import ROTOR_1P_HZ, ROTOR_4P_HZ, ROTOR_8P_HZ
@@ -87,7 +93,7 @@ ROTOR_HARMONICS_HZ = {"1P": ROTOR_1P_HZ, "4P": ROTOR_4P_HZ, "8P": ROTOR_8P_HZ}
 """SH-60 rotor harmonics [Hz] (``seatmj.published``: 1P and the blade count)."""
 
 
-SWEEP_STARTS = ("previous", "rest")
+SWEEP_STARTS = ("previous", "rest", "linear")
 """Where a sweep point's run starts (``SweepSettings.start``)."""
 CHAINS = 2
 """Chains of continuing points in a sweep with ``start="previous"`` [-]: fixed, not
@@ -131,12 +137,18 @@ class SweepSettings:
             beating transient that agrees by chance) [-].
         max_time_s: longest time simulated at one frequency [s].
         start: where each frequency's run starts: ``"rest"`` (default, every
-            point from the rest state) or ``"previous"``, the previous
+            point from the rest state), ``"previous"``, the previous
             frequency's final state, as a shaker's stepped sine does (the seat
             is not stopped between frequencies; the drive phase is continuous,
-            each block being whole periods).  Either way a point is taken only
-            when the same convergence rule holds (tests/test_sweep_speed.py
-            compares them); runs with faults always start at rest.
+            each block being whole periods), or ``"linear"``, the
+            steady state of the seat linearized about its static equilibrium
+            at the drive frequency (:mod:`seatmj.linear_start`: rollers
+            rolling, the MR damper as its law's equivalent linear damping), or
+            from rest where that response would come near lifting a roller off
+            its column (``linear_start.LIFT_OFF_RATIO``).
+            Every way a point is taken only when the same convergence rule
+            holds (tests/test_sweep_speed.py, tests/test_linear_start.py
+            compare them); runs with faults always start at rest.
     """
 
     min_block_s: float = 0.5
@@ -199,7 +211,7 @@ class SweepPoint:
         return self.saturation > SATURATION_FRACTION
 
     faults: dict = field(default_factory=dict, repr=False)  # seatmj.faults.fault_report
-    start: str = "rest"  # "rest" or "previous" (SweepSettings.start)
+    start: str = "rest"  # "rest", "previous" or "linear" (SweepSettings.start)
     final_state: tuple | None = field(default=None, repr=False, compare=False)
     """The run's final (qpos, qvel, act): where the next frequency continues from."""
 
@@ -440,12 +452,14 @@ def measure_point(
     faults=(),
     sensors=None,
     initial_state: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
+    start: str | None = None,
 ) -> SweepPoint:
     """Run one drive frequency to steady state and measure every channel's |T|.
 
     ``initial_state`` (``qpos``, ``qvel``, ``act``; floor frame) starts the run
     from that state instead of the plant's rest state (a stepped sine continuing
-    from the previous frequency, see :func:`run_sweep`).
+    from the previous frequency, see :func:`run_sweep`); ``start`` labels it
+    (``SweepPoint.start``; default ``"previous"`` with a state, ``"rest"`` without).
 
     With ``faults`` (each frequency is its own run, so a fault at T acts at T of
     every one) only blocks starting after the last fault has taken full effect
@@ -533,7 +547,7 @@ def measure_point(
                     saturation=saturation,
                     stroke_pp_m=float(stroke.max() - stroke.min()),
                     faults=sim.fault_report() if faults else {},
-                    start="rest" if initial_state is None else "previous",
+                    start=start or ("rest" if initial_state is None else "previous"),
                     final_state=(d.qpos.copy(), d.qvel.copy(), d.act.copy()),
                 )
         previous = current
@@ -634,7 +648,10 @@ def run_sweep(
     With ``settings.start == "previous"`` (and no faults) the frequencies are
     split into one chain of ascending neighbours per thread, each point starting
     from the previous point's final state (a shaker's stepped sine); with
-    ``"rest"`` every point starts from the rest state.  The plain-Python
+    ``"rest"`` every point starts from the rest state; with ``"linear"`` (and no
+    faults) each point from the linearized seat's steady state at its frequency,
+    or from rest near a roller's lift-off (:mod:`seatmj.linear_start`; the
+    points' ``start`` says which).  The plain-Python
     reference callback (``fast=False``) runs one frequency at a time.
     """
     freqs = np.asarray(list(frequencies), dtype=float)
@@ -661,7 +678,16 @@ def run_sweep(
     t_start = time.perf_counter()
 
     continuing = settings.start == "previous" and not faults
+    linear = settings.start == "linear" and not faults
     chains = _chains(freqs, plant.model.opt.timestep, settings, CHAINS if continuing else 0)
+    starts: dict[int, tuple] = {}
+    if linear:  # before the threads: the linearization steps MuJoCo without the callback
+        lin = forced_linearization(plant)
+        for i, f in enumerate(freqs):
+            state, info = linear_steady_state(lin, float(f), amplitude, controller, damper)
+            # near a roller's lift-off the seat may settle on another branch: rest
+            ratio = contact_load_ratio(lin, info, amplitude)
+            starts[i] = state if ratio <= LIFT_OFF_RATIO else None
 
     def run_chain(chain: list[int], stop: threading.Event, done: queue.Queue | None) -> None:
         state = None
@@ -679,7 +705,8 @@ def run_sweep(
                 fast,
                 faults,
                 sensors,
-                state if continuing else None,
+                starts[i] if linear else (state if continuing else None),
+                "linear" if linear and starts[i] is not None else None,
             )
             state = point.final_state
             if done is None:
@@ -708,7 +735,7 @@ def run_sweep(
             "wall_s": time.perf_counter() - t_start,
             "stepping_s_all_threads": float(sum(p.wall_s for p in points)),
             "workers": workers,
-            "start": "previous" if continuing else "rest",
+            "start": "previous" if continuing else ("linear" if linear else "rest"),
             "settings": asdict(settings),
             "timestep_s": float(plant.model.opt.timestep),
             "model_file": str(plant.model_file),

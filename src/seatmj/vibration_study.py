@@ -45,6 +45,20 @@ CALIBRATION_CONDITION = "50m_0.2g"
 
 ROCKING_BAND_HZ = (6.0, 11.0)
 
+TABLE_SETTINGS = SweepSettings()
+"""The sweep settings of the Table 4.1 runs (every function here): the defaults,
+every point from rest.  ``replace(TABLE_SETTINGS, start="linear")`` starts each
+point from the linearized seat's steady state
+(:mod:`seatmj.linear_start`; from rest where that response comes near lifting a
+roller off): on the whole table (``python benchmarks/bench_table41.py
+--conditions all --variants new,new-linear --repeats 0``) every entry within
+0.003 point and every swept |T| within about one sweep tolerance of the start
+from rest, but only 8 % fewer SH-60 steps (25.1 against 27.2 million; 1.01-1.09x
+less wall in two runs): the points it cannot start (near a roller's lift-off,
+where the seat can rattle on more than one branch) are the slow ones, and the
+others are held by the friction's window-to-window scatter, not by their start.
+Not worth the default's exposure to a start on another branch."""
+
 
 @dataclass
 class ConditionResult:
@@ -102,7 +116,7 @@ def sweep_configuration(
     condition: str,
     configuration: str,
     frequencies_hz,
-    settings: SweepSettings = SweepSettings(),
+    settings: SweepSettings = TABLE_SETTINGS,
     seat_params=None,
     timestep_s: float | None = None,
     plant=None,
@@ -127,7 +141,7 @@ def linear_rocking_mode_hz(condition: str, seat_params=None) -> float:
 
 def find_rocking_peak(
     condition: str,
-    settings: SweepSettings = SweepSettings(),
+    settings: SweepSettings = TABLE_SETTINGS,
     seat_params=None,
     timestep_s: float | None = None,
     span: float = 0.12,
@@ -153,7 +167,7 @@ def find_rocking_peak(
 
 def table_entries(
     condition: str,
-    settings: SweepSettings = SweepSettings(),
+    settings: SweepSettings = TABLE_SETTINGS,
     seat_params=None,
     timestep_s: float | None = None,
 ) -> dict[str, float]:
@@ -190,7 +204,7 @@ def _metrics(unmod: SweepResult, sky: SweepResult, f2: float) -> dict[str, float
 def run_condition(
     condition: str,
     points: int = 24,
-    settings: SweepSettings = SweepSettings(),
+    settings: SweepSettings = TABLE_SETTINGS,
     progress: bool = False,
     seat_params=None,
     timestep_s: float | None = None,
@@ -281,7 +295,7 @@ def calibration_residuals(
     return np.array([(e[k] - v) / sigma.get(k, TARGET_SIGMA) for k, v in TARGETS.items()])
 
 
-def one_p_sigma(params, settings: SweepSettings = SweepSettings()) -> tuple[float, float]:
+def one_p_sigma(params, settings: SweepSettings = TABLE_SETTINGS) -> tuple[float, float]:
     """How ill-conditioned 1P is: its change when the suspension stiffness moves by
     the spring-rate tolerance (skyhook retrofit only; the unmodified seat has no
     suspension).  Returns (sigma_1P = TARGET_SIGMA + |change|, |change|)."""
@@ -327,7 +341,7 @@ BAND_ENTRIES = (
 
 
 def entries_at(
-    condition: str, f2: float, settings: SweepSettings = SweepSettings(), seat_params=None
+    condition: str, f2: float, settings: SweepSettings = TABLE_SETTINGS, seat_params=None
 ) -> dict[str, float]:
     """Table 4.1's entries of ``condition`` with the second rocking mode given (no search)."""
     freqs = [ROTOR_1P_HZ, ROTOR_4P_HZ, f2]
@@ -381,7 +395,7 @@ def propagate(jac: dict, base: dict, names, x: np.ndarray, params, calibrated):
 def prediction_bands(
     samples: int,
     seed: int = 0,
-    settings: SweepSettings = SweepSettings(),
+    settings: SweepSettings = TABLE_SETTINGS,
     base: dict[str, dict] | None = None,
     seat_params=None,
     calibrated=("cg_offset_m", "roller_friction", "flexure_stiffness_n_m_per_rad"),
