@@ -442,3 +442,15 @@ def test_a_new_process_runs_the_cached_callback_on_its_own_table():
         for _ in range(2)
     ]
     assert all(a.isdigit() for a in addresses)
+
+
+def test_a_sweep_block_of_a_fraction_of_a_period_passes_its_floor_proof(sdof_50m):
+    """A block a half step short of whole periods (min_periods 1 at 100.5 steps a period)
+    leaks 1/(2N) of the sine's DFT: the proof measures the drive the same way, so it does
+    not refuse a valid run (it did, at 5.03e-3 against 5e-3)."""
+    from seatmj.sweep import SweepSettings, measure_point
+
+    f = 1.0 / (100.5 * sdof_50m.model.opt.timestep)
+    settings = SweepSettings(min_periods=1, min_block_s=1e-4)
+    point = measure_point(sdof_50m, f, A_02G, FieldOff(), MRDamper(), settings=settings)
+    assert point.transmissibility["base_z"] == pytest.approx(1.0, abs=1e-9)

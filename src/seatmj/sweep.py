@@ -471,9 +471,10 @@ def measure_point(
     point's ``window`` trace, saturation and stroke are its last block's.
     """
     settings = effective_settings(settings, sensors)
+    sine = Sine(amplitude, frequency_hz)
     sim = Simulation(
         plant,
-        Sine(amplitude, frequency_hz),
+        sine,
         controller,
         damper,
         friction_n,
@@ -503,7 +504,10 @@ def measure_point(
         block_start = sim.time
         trace = sim.step(nstep)
         floor_c, raw = _block_amplitudes(trace, plant, index, frequency_hz)
-        check_floor_motion(abs(floor_c), amplitude, f"amplitude at {frequency_hz:g} Hz, m/s^2")
+        # the drive measured as the floor is: the same DFT of the sine's own samples
+        asked = single_bin_dft(sine.acceleration(trace.time), trace.time, frequency_hz)
+        where = f"amplitude at {frequency_hz:g} Hz, m/s^2"
+        check_floor_motion(abs(floor_c), abs(asked), where)
         current = {k: abs(v) / abs(floor_c) for k, v in raw.items()}
         if block_start < measure_from:
             continue  # the fault is still taking effect
