@@ -185,7 +185,7 @@ def build_damper(job: SweepJob, plant: Plant) -> tuple[MRDamper, float]:
     ``seatmj.vibration_study``.
     """
     damper = MRDamper()
-    if job.seat in VARIANTS:  # the multibody seat's MR response lag (issue 9)
+    if job.seat in VARIANTS:  # the multibody seat's MR response lag
         damper = MRDamper(tau_s=(job.seat_params or CALIBRATED).damper_lag_s)
     if job.zeta is not None:
         m, k = plant.supported_mass_kg, plant.stiffness_n_per_m

@@ -49,7 +49,7 @@ SENSOR_MODELS = ("ideal", "realistic")
 
 
 SAMPLE_RATE_HZ = 1000.0
-"""Controller sample rate [Hz] (issue 15: "for example 1 kHz")."""
+"""Controller sample rate [Hz] (a typical digital controller's)."""
 
 ACCEL_NOISE_DENSITY_UG = 430.0
 """Accelerometer noise density [ug/sqrt(Hz)]: the ADXL345's z axis (Analog Devices

@@ -182,7 +182,7 @@ class SeatParameters:
         "m",
         "estimate",
         "the 'large clearances' of the roller-column fit (docs/physics.md 1.1); not "
-        "identifiable from the calibration case (issue 9)",
+        "identifiable from the calibration case",
         range=(0.5e-3, 3.0e-3),
         zero_ok=True,
     )

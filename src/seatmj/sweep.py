@@ -1,9 +1,10 @@
 """Stepped-sine transmissibility experiments.
 
 At each drive frequency a run under a constant-amplitude sine floor
-acceleration continues from the previous frequency's final state, as a
-shaker's stepped sine does (``SweepSettings.start``; ``"rest"`` starts every
-point from the seat's rest state, as before issue 10).  It is stepped in
+acceleration starts from the seat's rest state (``SweepSettings.start``, the
+default ``"rest"``; ``"previous"`` continues from the previous frequency's final
+state, as a shaker's stepped sine does; ``"linear"`` from the linearized seat's
+steady state, :mod:`seatmj.linear_start`).  It is stepped in
 measurement blocks of whole periods (at least ``min_block_s`` and
 ``min_periods``); the transmissibility of every channel is the
 single-bin DFT amplitude of its absolute acceleration at the drive frequency
@@ -16,7 +17,7 @@ every channel (or, for a response that never settles, e.g. rattle across a
 clearance, when ``max_time_s`` runs out: the point is then flagged
 ``converged = False`` and its window-to-window spread is reported).
 
-Why windows (issue 10): with the rollers' Coulomb friction the steady
+Why windows: with the rollers' Coulomb friction the steady
 response of the SH-60 seat is not exactly periodic; a 0.5 s block's |T|
 keeps scattering by 1e-4-1e-3 (a slow stick-slip modulation, periods of
 several seconds), so a block-to-block rule at 2e-4 passes only by chance
@@ -106,7 +107,7 @@ class SweepSettings:
     """Numerical settings of the stepped sine.
 
     The defaults: every point from rest, blocks of at least 0.5 s and 4 periods,
-    |T| over 2 s windows settled to 5e-4 + 1e-4 (issue 10: on the SH-60 seat's
+    |T| over 2 s windows settled to 5e-4 + 1e-4 (on the SH-60 seat's
     friction they converge every point of the README's main sweep, where main's
     one-block rule, ``MAIN_SETTINGS``, left 10 of 30 at the 30 s limit at 0.2 ms,
     in about half the steps).  ``FAST_LINEAR_SETTINGS`` (0.1 s / 1 period,
@@ -180,7 +181,7 @@ class SweepSettings:
 MAIN_SETTINGS = SweepSettings(
     min_block_s=0.5, min_periods=4, rtol=2e-4, atol=1e-5, window_s=0.0, start="rest"
 )
-"""The sweep settings of main before issue 10 (every point from rest, blocks of at
+"""The former default sweep settings (every point from rest, blocks of at
 least 0.5 s and 4 periods, each block's |T| against the previous one's within
 2e-4 + 1e-5): the benchmarks' and tests' baseline."""
 FAST_LINEAR_SETTINGS = SweepSettings(
@@ -308,7 +309,7 @@ class SweepResult:
             "stats": self.stats,
             **self.derived,
         }
-        if any(p.faults.get("faults") for p in self.points):  # issue 15: per frequency
+        if any(p.faults.get("faults") for p in self.points):  # faults act per frequency
             out["fault_log"] = [dict(p.faults, frequency_hz=p.frequency_hz) for p in self.points]
         return out
 

@@ -234,7 +234,7 @@ def sh60_crash_plant(
     buffer (:class:`EndStop`), its rigid limit moved ``END_STOP_BACKUP_M`` beyond.
     """
     check_occupant_model(occupant_model)
-    # issue 9: the rollers' Coulomb friction is a vibration-calibrated effective
+    # the rollers' Coulomb friction is a vibration-calibrated effective
     # coefficient; under crash loads it would add ~2 kN to the FLEA-dof reading
     # (qfrc_constraint) and is not validated there, so crash plants keep
     # frictionless rollers (the crash code's owner to revisit)

@@ -131,7 +131,7 @@ def _stroke_beyond(load, u, d, w, floor, model, limit):
 
     The stroke never decreases, so ``_stroke_beyond(..., limit) > limit`` exactly
     when ``_predicted_stroke(...) > limit``: the law's bisection asks only that
-    and need not integrate the rest of a drop that already overshoots (issue 10).
+    and need not integrate the rest of a drop that already overshoots.
     """
     h = PREDICT_STEP_S
     x, t = 0.0, 0.0  # x never decreases (u >= 0): its last value is its largest
