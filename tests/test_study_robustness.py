@@ -124,6 +124,16 @@ def _wait_for(predicate, proc: subprocess.Popen, seconds: float):
     pytest.fail(f"timed out after {seconds} s")
 
 
+def _wait_for_two_workers(proc: subprocess.Popen, children: dict[int, int]) -> None:
+    """Until both pool workers of ``proc`` exist; ``children`` collects its children."""
+
+    def two_workers():
+        children.update(_children(proc.pid))
+        return len(_workers(children)) == 2
+
+    _wait_for(two_workers, proc, 120)
+
+
 def _cleanup(proc: subprocess.Popen, *pids: int) -> None:
     for pid in pids:
         try:
@@ -150,12 +160,7 @@ def test_workers_exit_when_the_study_is_killed(when, tmp_path):
     proc, out = _start(tmp_path, SLOW_TOML, "--workers", "2", "--quiet")
     children: dict[int, int] = {}
     try:
-
-        def two_workers():
-            children.update(_children(proc.pid))
-            return len(_workers(children)) == 2
-
-        _wait_for(two_workers, proc, 120)
+        _wait_for_two_workers(proc, children)
         if when == "running":
             _wait_for(lambda: list((out / "cases").glob("*.json")), proc, 120)
         children.update(_children(proc.pid))
@@ -233,12 +238,7 @@ def test_ctrl_c_gives_one_line(when, tmp_path):
     proc, out = _start(tmp_path, toml, "--workers", "2", "--quiet")
     children: dict[int, int] = {}
     try:
-
-        def two_workers():
-            children.update(_children(proc.pid))
-            return len(_workers(children)) == 2
-
-        _wait_for(two_workers, proc, 120)
+        _wait_for_two_workers(proc, children)
         if when == "running":
             _wait_for(lambda: list((out / "cases").glob("*.json")), proc, 120)
         else:

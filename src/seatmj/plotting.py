@@ -51,39 +51,31 @@ def _wrap(text: str, ax, fontsize: float = NOTE_FONTSIZE) -> str:
     return "\n".join(textwrap.fill(line, chars) if line else line for line in text.split("\n"))
 
 
-def _note_below(ax, text: str, color: str = "0.3", under=None, fontsize: float = NOTE_FONTSIZE):
-    """``text`` wrapped to the axes' width under the artist ``under`` (default: the
-    x-axis label; outside the data area, in the figure's layout); returns the text
-    artist."""
+def _note(ax, text: str, anchor, above: bool, color: str, fontsize: float):
+    """``text`` wrapped to the axes' width, just above or below the artist ``anchor``
+    (outside the data area, in the figure's layout); returns the text artist."""
     return ax.annotate(
         _wrap(text, ax, fontsize),
-        xy=(0.0, 0.0),
-        xycoords=("axes fraction", ax.xaxis.label if under is None else under),
-        xytext=(0.0, -4.0),
+        xy=(0.0, 1.0 if above else 0.0),
+        xycoords=("axes fraction", anchor),
+        xytext=(0.0, 4.0 if above else -4.0),
         textcoords="offset points",
         ha="left",
-        va="top",
+        va="bottom" if above else "top",
         fontsize=fontsize,
         color=color,
         annotation_clip=False,
     )
+
+
+def _note_below(ax, text: str, color: str = "0.3", under=None, fontsize: float = NOTE_FONTSIZE):
+    """``text`` under the artist ``under`` (default: the x-axis label)."""
+    return _note(ax, text, ax.xaxis.label if under is None else under, False, color, fontsize)
 
 
 def _note_above(ax, text: str, color: str = "red", fontsize: float = NOTE_FONTSIZE):
-    """``text`` wrapped to the axes' width above the axes' title (outside the data
-    area, in the figure's layout); returns the text artist."""
-    return ax.annotate(
-        _wrap(text, ax, fontsize),
-        xy=(0.0, 1.0),
-        xycoords=("axes fraction", ax.title),
-        xytext=(0.0, 4.0),
-        textcoords="offset points",
-        ha="left",
-        va="bottom",
-        fontsize=fontsize,
-        color=color,
-        annotation_clip=False,
-    )
+    """``text`` above the axes' title."""
+    return _note(ax, text, ax.title, True, color, fontsize)
 
 
 def _axes(ax):
